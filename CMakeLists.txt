@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.16)
+project(graspq VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Grasp planning and quality measures for underactuated and synergy-driven hands")
+
+option(GRASPQ_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRASPQ_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GRASPQ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GraspqTarget)
+
+if(GRASPQ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- Dependencies (all from Debian 12 packages; scripts/install-deps.sh installs them) ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Qhull REQUIRED)                       # Qhull::qhull_r (reentrant C API)
+find_package(urdfdom REQUIRED)                     # urdfdom_INCLUDE_DIRS / urdfdom_LIBRARIES
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GRASPQ_URDFDOM_PC QUIET urdfdom)  # only for its version string
+find_package(fcl REQUIRED)                         # target: fcl
+find_package(CGAL REQUIRED)                        # CGAL::CGAL
+find_package(ompl REQUIRED)                        # OMPL 1.5.2: no imported target
+find_package(Boost REQUIRED COMPONENTS filesystem serialization system)
+set(NLopt_DIR "/usr/lib/x86_64-linux-gnu/cmake/nlopt" CACHE PATH "NLopt C library package config")
+find_package(NLopt REQUIRED CONFIG)                # NLopt::nlopt
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+# OMPL 1.5.2 ships no imported target: wrap it once here.
+if(NOT TARGET graspq_ompl)
+  add_library(graspq_ompl INTERFACE)
+  target_include_directories(graspq_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(graspq_ompl INTERFACE ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system)
+endif()
+
+# ---- Modules (dependencies point one way: common <- quality, kinematics, objects <- planner <- apps) ----
+add_subdirectory(common)
+add_subdirectory(quality)
+add_subdirectory(kinematics)
+add_subdirectory(objects)
+add_subdirectory(planner)
+
+add_library(graspq INTERFACE)
+add_library(graspq::graspq ALIAS graspq)
+target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner)
+set_target_properties(graspq PROPERTIES EXPORT_NAME graspq)
+
+add_subdirectory(apps)
+
+if(GRASPQ_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GRASPQ_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- Install and package config: find_package(graspq) gives graspq::quality ... ----
+include(CMakePackageConfigHelpers)
+install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq graspq_ompl
+        EXPORT graspqTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT graspqTargets NAMESPACE graspq:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspq)
+configure_package_config_file(cmake/graspqConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/graspqConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspq)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/graspqConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/graspqConfig.cmake" "${CMAKE_CURRENT_BINARY_DIR}/graspqConfigVersion.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspq)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/graspq)

@@ -1,0 +1,17 @@
+# The graspq command-line tool. graspq_app holds the commands and file formats (JSON I/O) so that
+# tests can call them directly; main.cc only dispatches.
+add_library(graspq_app STATIC
+  io/output.cc
+  commands/format.cc
+  commands/score.cc
+)
+target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(graspq_app PUBLIC cxx_std_17)
+target_link_libraries(graspq_app PUBLIC graspq::graspq nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+graspq_warnings(graspq_app)
+
+add_executable(graspq_cli main.cc)
+set_target_properties(graspq_cli PROPERTIES OUTPUT_NAME graspq RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(graspq_cli PRIVATE graspq_app)
+graspq_warnings(graspq_cli)
+install(TARGETS graspq_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,9 @@
+# graspq::quality — Eigen + qhull only. Takes contacts, Jacobians and stiffness as plain values;
+# never includes kinematics or objects headers.
+graspq_add_library(quality
+  SOURCES
+    src/contact.cc
+    src/backend.cc
+    src/grasp_matrix.cc
+  PUBLIC_DEPS graspq::common Eigen3::Eigen
+  PRIVATE_DEPS Qhull::qhull_r Threads::Threads)

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Configures and builds graspq into a build directory (reused for incremental rebuilds).
+# Usage: scripts/build.sh [--sanitize] [--build-dir DIR] [--target T]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="$root/build"
+sanitize=OFF
+target=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sanitize) sanitize=ON; build_dir="$root/build-asan" ;;
+    --build-dir) build_dir="$2"; shift ;;
+    --target) target=(--target "$2"); shift ;;
+    *) echo "build.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+bash "$root/scripts/install-deps.sh"
+build_type=Release
+[ "$sanitize" = ON ] && build_type=RelWithDebInfo
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" >/dev/null
+jobs="$(nproc)"
+cmake --build "$build_dir" -j "$jobs" "${target[@]}"

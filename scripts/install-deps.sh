@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs graspq's build and test dependencies from Debian 12 packages.
+# Non-interactive, idempotent, quick when everything is already present.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev
+  libompl-dev libboost-filesystem-dev
+  libfcl-dev
+  libnlopt-cxx-dev
+  liburdfdom-dev
+  libcgal-dev libgmp-dev libmpfr-dev
+  libqhull-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+  nlohmann-json3-dev
+  libcli11-dev
+  libyaml-cpp-dev
+  libcgal-demo
+  assimp-testmodels
+  gnuplot-nox
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages (${missing[*]}); run as root to install them" >&2
+  exit 1
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

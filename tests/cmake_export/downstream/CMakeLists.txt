@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(graspq_downstream LANGUAGES CXX)
+find_package(graspq REQUIRED)
+add_executable(downstream main.cc)
+target_link_libraries(downstream PRIVATE graspq::graspq)

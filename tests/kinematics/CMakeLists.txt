@@ -1,0 +1,1 @@
+# Tests of graspq::kinematics (one file per header under test).

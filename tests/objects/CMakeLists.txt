@@ -1,0 +1,1 @@
+# Tests of graspq::objects (one file per header under test).

@@ -1,0 +1,1 @@
+# Tests of graspq::planner (one file per header under test).
