@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// Loading a HandModel from a URDF file (urdfdom) and its actuation sidecar (YAML or JSON; schema in
+/// docs/formats/actuation.md).
+
+#include <string>
+
+#include "graspq/kinematics/hand_model.h"
+
+namespace graspq::kinematics {
+
+/// Options of LoadHand.
+struct LoadOptions {
+  /// Explicit sidecar path. Empty: look beside the URDF for <stem>.actuation.yaml, then
+  /// <stem>.actuation.json (foo.urdf → foo.actuation.yaml); if neither exists, use defaults (one
+  /// actuator per independent joint with ratio 1, one finger per branch of the root, stiffness 1,
+  /// open posture = 0 clamped into the limits).
+  std::string sidecar_path;
+  /// Throw if no sidecar is found (explicit or beside the URDF).
+  bool require_sidecar = false;
+  /// Check that mesh files referenced by <collision> exist.
+  bool check_mesh_files = true;
+};
+
+/// Loads a hand. Throws graspq::InputError naming the file and the element for: unreadable or malformed
+/// XML/URDF (with line), floating/planar joints, a joint tree with several roots or a cycle, a revolute or
+/// prismatic joint without limits or with lower > upper, a zero axis, negative effort, a mimic joint
+/// whose master is unknown or fixed, mimic cycles, unresolvable package:// URIs or missing mesh files,
+/// and — in the sidecar — unknown keys, unknown joints/links/fingers, mimic or fixed joints given as
+/// actuated, wrong vector/matrix sizes, non-finite numbers, postures or the open posture outside limits.
+HandModel LoadHand(const std::string& urdf_path, const LoadOptions& options = {});
+
+/// The sidecar path LoadHand would use for `urdf_path` ("" if none exists beside it).
+std::string FindSidecar(const std::string& urdf_path);
+
+}  // namespace graspq::kinematics
