@@ -2,5 +2,12 @@
 graspq_add_library(planner
   SOURCES
     src/backend.cc
+    src/closing.cc
+    src/collision.cc
+    src/preshape.cc
+    src/parallel.cc
+    src/refine.cc
+    src/search_space.cc
+    src/selection.cc
   PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects
   PRIVATE_DEPS graspq_ompl NLopt::nlopt fcl Threads::Threads)

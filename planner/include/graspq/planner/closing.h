@@ -1,0 +1,103 @@
+#pragma once
+/// \file
+/// The closing model: from a wrist pose and a pre-shape, the hand closes until every finger is blocked
+/// or at its limits, and the contacts with the object are extracted. docs/planner.md describes the model
+/// and its limits. In short:
+///  1. Pre-shape check: a link that already intersects the object or an obstacle rejects the pre-shape
+///     (self-collisions present in the pre-shape are ignored from then on).
+///  2. Closing: the wrist and the object are fixed. Each step moves the joints along the hand's closing
+///     velocity (kinematics::ClosingVelocity: Σ closing_sign·ratios over the actuators, restricted to
+///     unblocked joints) so that the fastest joint moves `step`. If a moving link would intersect the
+///     object, an obstacle or another link (self-collision pairs), the step is bisected to the last
+///     collision-free fraction, and the coordinates that move the hit link are blocked: the link stops,
+///     the joints distal to it keep closing (adaptive underactuated wrapping; a non-adaptive actuator
+///     stops entirely, as ClosingVelocity defines). Joints stop at their limits.
+///  3. Contacts: every link whose geometry is within `contact_tolerance` of the object contributes up to
+///     `max_contacts_per_link` contact points approximating its contact region: the link's probe points
+///     that lie within `patch_tolerance` of the object surface (plus FCL's nearest point), projected onto
+///     the surface, picked by farthest-point selection with spacing ≥ `min_contact_separation`. Each
+///     contact has the object's inward face normal at that point.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "graspq/kinematics/hand_model.h"
+#include "graspq/objects/object_model.h"
+#include "graspq/planner/collision.h"
+
+namespace graspq::planner {
+
+/// Options of CloseHand.
+struct ClosingOptions {
+  double step = 0.02;                ///< Largest joint increment per step [rad | m], > 0.
+  int bisection_iterations = 7;      ///< Bisections of a colliding step (resolution step / 2^n), ≥ 1.
+  int max_steps = 600;               ///< Safety cap on closing steps, ≥ 1.
+  double contact_tolerance = 1e-3;   ///< A link within this distance of the object touches it [m], > 0.
+  double patch_tolerance = 5e-4;     ///< Probe points within this distance of the surface form the patch [m], > 0.
+  int max_contacts_per_link = 4;     ///< Contact points per touching link, ≥ 1.
+  double min_contact_separation = 0.005;  ///< Spacing of the contact points of one link [m], ≥ 0.
+  bool self_collision = true;        ///< Block links that would hit another link (HandModel::self_collision_pairs).
+  /// Throws InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
+/// Outcome of CloseHand.
+enum class ClosingStatus {
+  kClosed,               ///< Every finger blocked or at its limits.
+  kPreshapeHitsObject,   ///< The pre-shape already intersects the object.
+  kPreshapeHitsObstacle, ///< The pre-shape already intersects an obstacle.
+  kStepLimit,            ///< max_steps reached before the hand stopped (the state reached is kept).
+};
+
+/// "closed", "preshape_hits_object", "preshape_hits_obstacle", "step_limit".
+const char* ClosingStatusName(ClosingStatus status);
+
+/// A contact found by the closing model (world frame W, SI units).
+struct HandContact {
+  int link = -1;                                   ///< Index into HandModel::links.
+  int finger = -1;                                 ///< Index into HandModel::fingers (-1: palm / none).
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   ///< Point on the object surface [m].
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< Inward unit normal of the object there.
+  int face = -1;                                   ///< Object triangle of the point.
+  double gap = 0.0;  ///< Distance from the link geometry to the object at this link [m] (≤ contact_tolerance).
+};
+
+/// Counters and timings of one CloseHand call.
+struct ClosingStats {
+  int steps = 0;              ///< Closing steps taken (including bisected ones).
+  int collision_checks = 0;   ///< FCL link-vs-object/obstacle/link tests.
+  int fk_evaluations = 0;     ///< Forward-kinematics evaluations.
+  double collision_seconds = 0;   ///< Time in FCL (collision, distance) and surface queries.
+  double kinematics_seconds = 0;  ///< Time in forward kinematics and closing velocities.
+};
+
+/// Result of CloseHand.
+struct ClosingResult {
+  ClosingStatus status = ClosingStatus::kClosed;
+  Eigen::VectorXd q_preshape;         ///< nq pre-shape joint values (clamped into the limits).
+  Eigen::VectorXd q;                  ///< nq joint values after closing.
+  std::vector<int> object_links;      ///< Links that stopped on the object, in order of contact.
+  std::vector<int> obstacle_links;    ///< Links that stopped on an obstacle.
+  std::vector<int> self_blocked_links;  ///< Links that stopped on another link.
+  std::vector<HandContact> contacts;  ///< Contacts (empty unless status is kClosed or kStepLimit).
+  ClosingStats stats;
+};
+
+/// Runs the closing model (file comment) for the hand at wrist pose X_WH starting from the pre-shape
+/// joint values q_preshape (nq; clamped into the limits). `scene` must have been built for the same hand.
+/// Throws InputError on wrong sizes or invalid options.
+ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                        const CollisionScene& scene, const Eigen::Isometry3d& X_WH,
+                        const Eigen::VectorXd& q_preshape, const ClosingOptions& options = {});
+
+/// Contacts of the hand at a fixed configuration (step 3 of the model, without closing): used to
+/// re-derive contacts of a grasp and by CloseHand. Adds the time spent to *stats if given.
+std::vector<HandContact> ExtractContacts(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                                         const CollisionScene& scene, const Eigen::Isometry3d& X_WH,
+                                         const Eigen::VectorXd& q, const ClosingOptions& options = {},
+                                         ClosingStats* stats = nullptr);
+
+}  // namespace graspq::planner

@@ -1,0 +1,283 @@
+#include "graspq/planner/collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "graspq/common/error.h"
+#include "graspq/objects/mesh_io.h"
+
+namespace graspq::planner {
+
+Obstacle Obstacle::Table(double height, const std::string& name) {
+  Obstacle o;
+  o.type = Type::kHalfspace;
+  o.name = name;
+  o.normal_W = Eigen::Vector3d::UnitZ();
+  o.offset = height;
+  return o;
+}
+
+void Obstacle::Validate(int index) const {
+  if (type == Type::kHalfspace) {
+    GRASPQ_THROW_UNLESS(normal_W.allFinite() && std::abs(normal_W.norm() - 1) < 1e-6, "obstacle ", index, " (",
+                        name, "): normal must be a unit vector, got ", normal_W.transpose());
+    GRASPQ_THROW_UNLESS(std::isfinite(offset), "obstacle ", index, " (", name, "): offset must be finite, got ",
+                        offset);
+  } else {
+    GRASPQ_THROW_UNLESS(size.allFinite() && (size.array() > 0).all(), "obstacle ", index, " (", name,
+                        "): box size must be finite and > 0, got ", size.transpose());
+    GRASPQ_THROW_UNLESS(X_WB.matrix().allFinite() &&
+                            (X_WB.linear().transpose() * X_WB.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-6,
+                        "obstacle ", index, " (", name, "): pose must be a finite rigid transform");
+  }
+}
+
+namespace {
+
+using Geometry = fcl::CollisionGeometryd;
+
+struct Shape {
+  std::shared_ptr<Geometry> geometry;
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();
+};
+
+int Steps(double extent, double spacing, int lo, int hi) {
+  return std::clamp(static_cast<int>(std::ceil(extent / spacing)) + 1, lo, hi);
+}
+
+void BoxProbes(const Eigen::Vector3d& size, double spacing, std::vector<Eigen::Vector3d>* out) {
+  const Eigen::Vector3d h = size / 2;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const int nu = Steps(size[u], spacing, 2, 12), nv = Steps(size[v], spacing, 2, 12);
+    for (double side : {-1.0, 1.0}) {
+      for (int i = 0; i < nu; ++i) {
+        for (int j = 0; j < nv; ++j) {
+          Eigen::Vector3d p;
+          p[axis] = side * h[axis];
+          p[u] = -h[u] + size[u] * i / (nu - 1);
+          p[v] = -h[v] + size[v] * j / (nv - 1);
+          out->push_back(p);
+        }
+      }
+    }
+  }
+}
+
+void CylinderProbes(double r, double length, double spacing, std::vector<Eigen::Vector3d>* out) {
+  const int nt = Steps(2 * M_PI * r, spacing, 8, 48), nz = Steps(length, spacing, 2, 24);
+  for (int k = 0; k < nz; ++k) {
+    const double z = -length / 2 + length * k / (nz - 1);
+    for (int i = 0; i < nt; ++i) {
+      const double t = 2 * M_PI * i / nt;
+      out->emplace_back(r * std::cos(t), r * std::sin(t), z);
+    }
+  }
+  const int nr = Steps(r, spacing, 2, 8);
+  for (double z : {-length / 2, length / 2}) {
+    out->emplace_back(0, 0, z);
+    for (int k = 1; k < nr; ++k) {
+      const double rr = r * k / (nr - 1);
+      const int n = std::max(6, static_cast<int>(std::ceil(2 * M_PI * rr / spacing)));
+      for (int i = 0; i < n; ++i) {
+        const double t = 2 * M_PI * i / n;
+        out->emplace_back(rr * std::cos(t), rr * std::sin(t), z);
+      }
+    }
+  }
+}
+
+void SphereProbes(double r, double spacing, std::vector<Eigen::Vector3d>* out) {
+  const int n = std::clamp(static_cast<int>(std::ceil(4 * M_PI * r * r / (spacing * spacing))), 12, 400);
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n;
+    const double s = std::sqrt(std::max(0.0, 1 - z * z));
+    out->emplace_back(r * s * std::cos(golden * i), r * s * std::sin(golden * i), r * z);
+  }
+}
+
+std::shared_ptr<Geometry> MeshGeometry(const kinematics::CollisionShape& c, const std::string& link,
+                                       std::vector<Eigen::Vector3d>* probes, double spacing) {
+  const objects::PolygonSoup soup = objects::ReadPolygonSoup(c.mesh_file, 1.0);
+  std::vector<fcl::Vector3d> points;
+  points.reserve(soup.points.size());
+  for (const auto& p : soup.points) points.emplace_back(p.cwiseProduct(c.mesh_scale));
+  std::vector<fcl::Triangle> triangles;
+  for (const auto& poly : soup.polygons) {
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
+  }
+  GRASPQ_THROW_UNLESS(!triangles.empty(), "link ", link, ": collision mesh ", c.mesh_file, " has no triangles");
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(points.size()));
+  model->addSubModel(points, triangles);
+  model->endModel();
+  model->computeLocalAABB();
+  // Probes: the vertices, thinned to at most ~400, plus triangle centroids of large triangles.
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 400);
+  for (std::size_t i = 0; i < points.size(); i += stride) probes->push_back(c.X_LG * Eigen::Vector3d(points[i]));
+  for (const auto& t : triangles) {
+    const Eigen::Vector3d a = points[t[0]], b = points[t[1]], d = points[t[2]];
+    if ((b - a).cross(d - a).norm() / 2 > spacing * spacing) probes->push_back(c.X_LG * ((a + b + d) / 3));
+  }
+  return model;
+}
+
+}  // namespace
+
+struct CollisionScene::Impl {
+  std::vector<std::vector<Shape>> shapes;          // per link
+  std::vector<std::vector<Eigen::Vector3d>> probes;  // per link, in L
+  std::shared_ptr<const objects::CollisionMesh> object;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  std::vector<Obstacle> obstacles;
+  std::vector<std::shared_ptr<Geometry>> obstacle_geometry;
+  std::vector<Eigen::Isometry3d> X_W_obstacle;
+};
+
+CollisionScene::CollisionScene(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                               const Eigen::Isometry3d& X_WO, const std::vector<Obstacle>& obstacles,
+                               double probe_spacing)
+    : impl_(std::make_unique<Impl>()) {
+  GRASPQ_THROW_UNLESS(std::isfinite(probe_spacing) && probe_spacing > 0, "probe_spacing must be > 0 [m], got ",
+                      probe_spacing);
+  GRASPQ_THROW_UNLESS(X_WO.matrix().allFinite(), "object pose X_WO is not finite");
+  impl_->object = object.collision_geometry();
+  GRASPQ_DEMAND(impl_->object != nullptr, "object ", object.name(), " has no collision geometry");
+  impl_->X_WO = X_WO;
+  impl_->obstacles = obstacles;
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    o.Validate(static_cast<int>(i));
+    if (o.type == Obstacle::Type::kHalfspace) {
+      impl_->obstacle_geometry.push_back(std::make_shared<fcl::Halfspaced>(o.normal_W, o.offset));
+      impl_->X_W_obstacle.push_back(Eigen::Isometry3d::Identity());
+    } else {
+      impl_->obstacle_geometry.push_back(std::make_shared<fcl::Boxd>(o.size));
+      impl_->X_W_obstacle.push_back(o.X_WB);
+    }
+    impl_->obstacle_geometry.back()->computeLocalAABB();
+  }
+  const std::size_t nl = hand.links.size();
+  impl_->shapes.resize(nl);
+  impl_->probes.resize(nl);
+  for (std::size_t l = 0; l < nl; ++l) {
+    for (const kinematics::CollisionShape& c : hand.links[l].collisions) {
+      Shape s;
+      s.X_LG = c.X_LG;
+      std::vector<Eigen::Vector3d> local;
+      switch (c.type) {
+        case kinematics::ShapeType::kBox:
+          s.geometry = std::make_shared<fcl::Boxd>(c.box_size);
+          BoxProbes(c.box_size, probe_spacing, &local);
+          break;
+        case kinematics::ShapeType::kCylinder:
+          s.geometry = std::make_shared<fcl::Cylinderd>(c.radius, c.length);
+          CylinderProbes(c.radius, c.length, probe_spacing, &local);
+          break;
+        case kinematics::ShapeType::kSphere:
+          s.geometry = std::make_shared<fcl::Sphered>(c.radius);
+          SphereProbes(c.radius, probe_spacing, &local);
+          break;
+        case kinematics::ShapeType::kMesh:
+          s.geometry = MeshGeometry(c, hand.links[l].name, &impl_->probes[l], probe_spacing);
+          break;
+      }
+      for (const auto& p : local) impl_->probes[l].push_back(c.X_LG * p);
+      s.geometry->computeLocalAABB();
+      impl_->shapes[l].push_back(std::move(s));
+    }
+  }
+}
+
+CollisionScene::~CollisionScene() = default;
+CollisionScene::CollisionScene(CollisionScene&&) noexcept = default;
+CollisionScene& CollisionScene::operator=(CollisionScene&&) noexcept = default;
+
+int CollisionScene::link_count() const { return static_cast<int>(impl_->shapes.size()); }
+
+bool CollisionScene::HasGeometry(int link) const {
+  return link >= 0 && link < link_count() && !impl_->shapes[static_cast<std::size_t>(link)].empty();
+}
+
+bool CollisionScene::CollidesWithObject(int link, const Eigen::Isometry3d& X_WL) const {
+  fcl::CollisionRequestd request;
+  for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+    fcl::CollisionResultd result;
+    const fcl::Transform3d X_WG = X_WL * s.X_LG;
+    if (fcl::collide(s.geometry.get(), X_WG, impl_->object.get(), impl_->X_WO, request, result) > 0) return true;
+  }
+  return false;
+}
+
+int CollisionScene::CollidingObstacle(int link, const Eigen::Isometry3d& X_WL) const {
+  fcl::CollisionRequestd request;
+  for (std::size_t o = 0; o < impl_->obstacle_geometry.size(); ++o) {
+    for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+      fcl::CollisionResultd result;
+      const fcl::Transform3d X_WG = X_WL * s.X_LG;
+      if (fcl::collide(s.geometry.get(), X_WG, impl_->obstacle_geometry[o].get(), impl_->X_W_obstacle[o], request,
+                       result) > 0) {
+        return static_cast<int>(o);
+      }
+    }
+  }
+  return -1;
+}
+
+bool CollisionScene::LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb) const {
+  fcl::CollisionRequestd request;
+  for (const Shape& sa : impl_->shapes[static_cast<std::size_t>(a)]) {
+    const fcl::Transform3d X_WGa = X_Wa * sa.X_LG;
+    for (const Shape& sb : impl_->shapes[static_cast<std::size_t>(b)]) {
+      fcl::CollisionResultd result;
+      const fcl::Transform3d X_WGb = X_Wb * sb.X_LG;
+      if (fcl::collide(sa.geometry.get(), X_WGa, sb.geometry.get(), X_WGb, request, result) > 0) return true;
+    }
+  }
+  return false;
+}
+
+LinkCollision CollisionScene::Collide(int link, const Eigen::Isometry3d& X_WL) const {
+  LinkCollision c;
+  c.object = CollidesWithObject(link, X_WL);
+  c.obstacle = CollidingObstacle(link, X_WL);
+  return c;
+}
+
+LinkObjectProximity CollisionScene::ObjectProximity(int link, const Eigen::Isometry3d& X_WL) const {
+  LinkObjectProximity best;
+  best.distance = std::numeric_limits<double>::infinity();
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+    fcl::DistanceResultd result;
+    const fcl::Transform3d X_WG = X_WL * s.X_LG;
+    fcl::distance(s.geometry.get(), X_WG, impl_->object.get(), impl_->X_WO, request, result);
+    const double d = std::max(0.0, result.min_distance);
+    if (d < best.distance) {
+      best.distance = d;
+      best.p_W_link = result.nearest_points[0];
+      best.p_W_object = result.nearest_points[1];
+    }
+  }
+  return best;
+}
+
+const std::vector<Eigen::Vector3d>& CollisionScene::Probes(int link) const {
+  return impl_->probes[static_cast<std::size_t>(link)];
+}
+const Eigen::Isometry3d& CollisionScene::X_WO() const { return impl_->X_WO; }
+const std::vector<Obstacle>& CollisionScene::obstacles() const { return impl_->obstacles; }
+
+}  // namespace graspq::planner
