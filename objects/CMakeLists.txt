@@ -1,7 +1,16 @@
 # graspq::objects — Eigen + CGAL + FCL: meshes, validation and repair, mass properties, surface queries,
-# collision geometry. CGAL code stays in at most two translation units (each ~45 s / 1.6 GB to compile).
+# collision geometry. CGAL code stays in at most two translation units (each ~45 s / 1.6 GB to compile):
+# src/cgal_backend.cc (I/O, triangulation, degeneracies, self-intersections) and src/cgal_boolean.cc.
 graspq_add_library(objects
   SOURCES
     src/backend.cc
+    src/cgal_backend.cc
+    src/cgal_boolean.cc
+    src/mesh_io.cc
+    src/validation.cc
+    src/mass_properties.cc
+    src/surface_bvh.cc
+    src/object_model.cc
+    src/primitives.cc
   PUBLIC_DEPS graspq::common Eigen3::Eigen fcl
   PRIVATE_DEPS CGAL::CGAL)
