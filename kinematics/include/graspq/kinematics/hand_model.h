@@ -91,7 +91,9 @@ struct Actuator {
   std::string name;
   Eigen::VectorXd ratios;  ///< nq: transmission ratio per independent joint (0 for joints it does not drive).
   double effort = 0.0;     ///< Max actuator force/torque in input units [N·m per unit of u]; +inf if not given.
-  double closing_sign = 1.0;  ///< +1 or -1: the sign of u̇ that closes the hand.
+  /// +1 or -1: the sign of u̇ that closes the hand; 0: a posture actuator (spread, scissor, abduction)
+  /// that does not take part in closing.
+  double closing_sign = 1.0;
   /// Adaptive (differential, compliant) transmission: when one driven joint is blocked the other driven
   /// joints keep closing (Robotiq/tendon/Barrett-breakaway behaviour). If false a blocked joint stops the
   /// whole actuator (rigid linkage).

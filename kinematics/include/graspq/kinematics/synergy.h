@@ -34,7 +34,8 @@ Eigen::VectorXd SynergyPosture(const SynergyBasis& basis, const Eigen::VectorXd&
 Eigen::MatrixXd PostureMatrix(const HandModel& model);
 
 /// Loads a matrix from a JSON or YAML file (by extension .json / .yaml / .yml): either the top-level
-/// value or the field `key` (dotted path "a.b" for nested objects) is a list of rows of numbers. A list
+/// value or the field `key` (dotted path "a.b" for nested objects, a number selects a list element:
+/// "per_nz.1.S") is a list of rows of numbers. A list
 /// of numbers is read as a column. Throws InputError naming the file and field on missing keys, ragged
 /// rows, non-numbers (JSON null = NaN is rejected).
 Eigen::MatrixXd LoadMatrixFile(const std::string& path, const std::string& key = "");
