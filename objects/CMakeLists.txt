@@ -14,3 +14,8 @@ graspq_add_library(objects
     src/primitives.cc
   PUBLIC_DEPS graspq::common Eigen3::Eigen fcl
   PRIVATE_DEPS CGAL::CGAL)
+
+# Writes the bundled objects of data/objects (not installed): graspq_generate_objects <dir>.
+add_executable(graspq_generate_objects tools/generate_objects.cc)
+target_link_libraries(graspq_generate_objects PRIVATE graspq_objects)
+graspq_warnings(graspq_generate_objects)

@@ -5,7 +5,11 @@
 // polyhedron up to rounding.
 #include "graspq/objects/mass_properties.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include <Eigen/Eigenvalues>
 
@@ -46,6 +50,25 @@ MassProperties MakeMassProperties(double volume, const Eigen::Vector3d& p_OCm,
 MassProperties ComputeMassProperties(const TriangleMesh& mesh, const MassSpec& spec) {
   spec.Validate();
   GRASPQ_THROW_UNLESS(!mesh.triangles.empty(), "mass properties: mesh has no triangles");
+  {
+    // The divergence theorem needs a closed, consistently oriented surface: every directed edge
+    // (a, b) must be matched by exactly one (b, a).
+    std::vector<std::pair<int, int>> edges, reversed;
+    edges.reserve(3 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles) {
+      for (int k = 0; k < 3; ++k) edges.emplace_back(t[k], t[(k + 1) % 3]);
+    }
+    reversed.reserve(edges.size());
+    for (const auto& [a, b] : edges) reversed.emplace_back(b, a);
+    std::sort(edges.begin(), edges.end());
+    std::sort(reversed.begin(), reversed.end());
+    const auto dup = std::adjacent_find(edges.begin(), edges.end());
+    GRASPQ_THROW_UNLESS(dup == edges.end(), "mass properties: directed edge (", dup->first, ", ",
+                        dup->second, ") is used twice (inconsistent orientation or non-manifold)");
+    const auto mismatch = std::mismatch(edges.begin(), edges.end(), reversed.begin());
+    GRASPQ_THROW_UNLESS(mismatch.first == edges.end(), "mass properties: edge (", mismatch.first->first, ", ",
+                        mismatch.first->second, ") has no opposite edge (the surface is open)");
+  }
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   for (const auto& v : mesh.vertices) r += v;
   r /= static_cast<double>(mesh.vertices.size());

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <cstring>
 #include <fstream>

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "cgal_backend.h"
 #include "graspq/common/error.h"
 
@@ -235,33 +237,38 @@ std::string Num(double v) { return ::graspq::internal::Concat(v); }
 
 ObjectModel MakeBox(const Eigen::Vector3d& size, const PrimitiveOptions& options) {
   options.Validate();
-  return Finish(BoxMesh(size), "box(" + Num(size.x()) + "," + Num(size.y()) + "," + Num(size.z()) + ")", options,
+  const TriangleMesh mesh = BoxMesh(size);
+  return Finish(mesh, "box(" + Num(size.x()) + "," + Num(size.y()) + "," + Num(size.z()) + ")", options,
                 BoxMassProperties(size, MassSpec{}));
 }
 
 ObjectModel MakeSphere(double radius, const PrimitiveOptions& options) {
   options.Validate();
-  return Finish(SphereMesh(radius, options.segments), "sphere(r=" + Num(radius) + ")", options,
+  const TriangleMesh mesh = SphereMesh(radius, options.segments);
+  return Finish(mesh, "sphere(r=" + Num(radius) + ")", options,
                 SphereMassProperties(radius, MassSpec{}));
 }
 
 ObjectModel MakeCylinder(double radius, double height, const PrimitiveOptions& options) {
   options.Validate();
-  return Finish(CylinderMesh(radius, height, options.segments),
+  const TriangleMesh mesh = CylinderMesh(radius, height, options.segments);
+  return Finish(mesh,
                 "cylinder(r=" + Num(radius) + ",h=" + Num(height) + ")", options,
                 CylinderMassProperties(radius, height, MassSpec{}));
 }
 
 ObjectModel MakeCapsule(double radius, double length, const PrimitiveOptions& options) {
   options.Validate();
-  return Finish(CapsuleMesh(radius, length, options.segments),
+  const TriangleMesh mesh = CapsuleMesh(radius, length, options.segments);
+  return Finish(mesh,
                 "capsule(r=" + Num(radius) + ",l=" + Num(length) + ")", options,
                 CapsuleMassProperties(radius, length, MassSpec{}));
 }
 
 ObjectModel MakeTorus(double major_radius, double minor_radius, const PrimitiveOptions& options) {
   options.Validate();
-  return Finish(TorusMesh(major_radius, minor_radius, options.segments),
+  const TriangleMesh mesh = TorusMesh(major_radius, minor_radius, options.segments);
+  return Finish(mesh,
                 "torus(R=" + Num(major_radius) + ",r=" + Num(minor_radius) + ")", options,
                 TorusMassProperties(major_radius, minor_radius, MassSpec{}));
 }

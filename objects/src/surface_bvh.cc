@@ -110,7 +110,9 @@ SurfaceBvh::SurfaceBvh(const TriangleMesh& mesh) : mesh_(mesh) {
       const double denom = e1.norm() * e2.norm();
       const double angle = denom > 0 ? std::acos(std::clamp(e1.dot(e2) / denom, -1.0, 1.0)) : 0.0;
       vertex_pseudo_[t[k]] += angle * face_normals_[f];
-      edge_sum[Key(t[k], t[(k + 1) % 3])] += face_normals_[f];
+      // (operator[] would value-initialise an Eigen vector, which leaves it uninitialised.)
+      auto it = edge_sum.emplace(Key(t[k], t[(k + 1) % 3]), Eigen::Vector3d::Zero()).first;
+      it->second += face_normals_[f];
     }
   }
   edge_pseudo_.resize(nf);

@@ -157,6 +157,14 @@ bool IsZeroArea(const TriangleMesh& mesh, const Eigen::Vector3i& t) {
   return (b - a).cross(c - a).norm() <= 1e-14 * l2;
 }
 
+/// Whether triangle t traverses the edge lo -> hi (as opposed to hi -> lo).
+bool Forward(const Eigen::Vector3i& t, int lo, int hi) {
+  for (int k = 0; k < 3; ++k) {
+    if (t[k] == lo && t[(k + 1) % 3] == hi) return true;
+  }
+  return false;
+}
+
 struct OrientResult {
   bool orientable = true;
   std::size_t flipped = 0;     // faces whose orientation was changed
@@ -182,16 +190,16 @@ OrientResult Orient(TriangleMesh* mesh, const Topology& topo, bool closed, bool 
       for (int k = 0; k < 3; ++k) {
         const auto& uses = topo.edges.at(EdgeKey(t[k], t[(k + 1) % 3]));
         if (uses.size() != 2) continue;
-        const EdgeUse& me = uses[0].face == f ? uses[0] : uses[1];
-        const EdgeUse& other = uses[0].face == f ? uses[1] : uses[0];
-        if (other.face == f) continue;
+        const int g = uses[0].face == f ? uses[1].face : uses[0].face;
+        if (g == f) continue;
         // Consistent if the two faces traverse the edge in opposite directions (after flips).
-        const bool mine = me.forward != (flip[f] == 1);
-        const signed char want = static_cast<signed char>(other.forward == mine ? 1 : 0);
-        if (flip[other.face] < 0) {
-          flip[other.face] = want;
-          q.push(other.face);
-        } else if (flip[other.face] != want) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        const bool mine = (a < b) != (flip[f] == 1);
+        const signed char want = static_cast<signed char>(Forward(mesh->triangles[g], std::min(a, b), std::max(a, b)) == mine ? 1 : 0);
+        if (flip[g] < 0) {
+          flip[g] = want;
+          q.push(g);
+        } else if (flip[g] != want) {
           res.orientable = false;
         }
       }
@@ -377,9 +385,12 @@ CheckedMesh CheckTriangles(TriangleMesh mesh, const RepairOptions& options, Mesh
     std::string error;
     if (internal::CgalRemoveDegenerateFaces(&collapsed, &error)) {
       const Topology t2 = Analyze(collapsed);
+      std::size_t left = 0;
+      for (const auto& t : collapsed.triangles) left += IsZeroArea(collapsed, t) ? 1 : 0;
       if (t2.boundary_edges <= topo.boundary_edges && t2.non_manifold_edges == 0 &&
-          t2.non_manifold_vertices == 0 && !collapsed.triangles.empty()) {
-        AddRepair(&report, "removed_degenerate_faces", mesh.triangles.size() - collapsed.triangles.size());
+          t2.non_manifold_vertices == 0 && !collapsed.triangles.empty() && left < zero) {
+        // CGAL collapses or flips: count the zero-area faces that are gone.
+        AddRepair(&report, "removed_degenerate_faces", zero - left);
         mesh = std::move(collapsed);
         topo = t2;
         continue;
@@ -424,7 +435,8 @@ CheckedMesh CheckTriangles(TriangleMesh mesh, const RepairOptions& options, Mesh
     report.problems.push_back("not orientable (no consistent choice of inside and outside)");
   } else if (report.manifold && final_o.flipped > 0) {
     report.problems.push_back(::graspq::internal::Concat(
-        final_o.flipped, " faces are inconsistently oriented or the surface faces inward (repair is off)"));
+        final_o.flipped, " faces are inconsistently oriented or the surface faces inward",
+        repair ? "" : " (repair is off)"));
   }
   if (report.closed && report.oriented && !final_o.outward) {
     report.problems.push_back("a shell encloses zero volume (flat)");
