@@ -1,10 +1,13 @@
 # graspq::planner — OMPL + NLopt + FCL + quality/kinematics/objects: sampling, closing, scoring, refinement.
 graspq_add_library(planner
   SOURCES
+    src/approach.cc
     src/backend.cc
     src/closing.cc
     src/collision.cc
+    src/planner.cc
     src/preshape.cc
+    src/scoring.cc
     src/parallel.cc
     src/refine.cc
     src/search_space.cc

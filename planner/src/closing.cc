@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 #include "graspq/common/error.h"
 #include "graspq/kinematics/actuation.h"
 #include "graspq/kinematics/forward_kinematics.h"
@@ -33,6 +35,11 @@ struct Hit {
   HitKind kind;
 };
 
+Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& d) {
+  const Eigen::Vector3d other = std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return d.cross(other).normalized();
+}
+
 void AddUnique(std::vector<int>* v, int x) {
   if (std::find(v->begin(), v->end(), x) == v->end()) v->push_back(x);
 }
@@ -41,6 +48,8 @@ void AddUnique(std::vector<int>* v, int x) {
 
 void ClosingOptions::Validate() const {
   GRASPQ_THROW_UNLESS(std::isfinite(step) && step > 0, "closing.step must be > 0, got ", step);
+  GRASPQ_THROW_UNLESS(std::isfinite(linear_step) && linear_step > 0, "closing.linear_step must be > 0 [m], got ",
+                      linear_step);
   GRASPQ_THROW_UNLESS(bisection_iterations >= 1 && bisection_iterations <= 40,
                       "closing.bisection_iterations must be in [1, 40], got ", bisection_iterations);
   GRASPQ_THROW_UNLESS(max_steps >= 1, "closing.max_steps must be >= 1, got ", max_steps);
@@ -52,6 +61,8 @@ void ClosingOptions::Validate() const {
                       max_contacts_per_link);
   GRASPQ_THROW_UNLESS(std::isfinite(min_contact_separation) && min_contact_separation >= 0,
                       "closing.min_contact_separation must be >= 0 [m], got ", min_contact_separation);
+  GRASPQ_THROW_UNLESS(std::isfinite(max_wrist_shift) && max_wrist_shift >= 0,
+                      "closing.max_wrist_shift must be >= 0 [m], got ", max_wrist_shift);
 }
 
 const char* ClosingStatusName(ClosingStatus status) {
@@ -106,41 +117,48 @@ std::vector<HandContact> ExtractContacts(const kinematics::HandModel& hand, cons
       const auto [c, sd] = project(p_W);
       if (sd <= options.patch_tolerance) candidates.push_back(c);
     }
-    // Farthest-point selection over the patch, starting from the point farthest from its centroid.
+    // Extremes of the patch along M directions of its principal frame in the tangent plane.
     std::vector<std::size_t> chosen;
-    if (candidates.size() > 1 && options.max_contacts_per_link > 1) {
-      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-      for (const auto& c : candidates) centroid += c.p_W;
-      centroid /= static_cast<double>(candidates.size());
-      std::size_t start = 0;
-      double far = -1;
-      for (std::size_t i = 0; i < candidates.size(); ++i) {
-        const double d = (candidates[i].p_W - centroid).norm();
-        if (d > far) {
-          far = d;
-          start = i;
-        }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& c : candidates) centroid += c.p_W;
+    centroid /= static_cast<double>(candidates.size());
+    double spread = 0;
+    for (const auto& c : candidates) spread = std::max(spread, (c.p_W - centroid).norm());
+    if (options.max_contacts_per_link > 1 && candidates.size() > 1 && 2 * spread >= options.min_contact_separation) {
+      const Eigen::Vector3d u0 = AnyOrthogonal(nearest.n_W), v0 = nearest.n_W.cross(u0);
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      std::vector<Eigen::Vector2d> xy;
+      xy.reserve(candidates.size());
+      for (const auto& c : candidates) {
+        const Eigen::Vector3d d = c.p_W - centroid;
+        xy.emplace_back(d.dot(u0), d.dot(v0));
+        cov += xy.back() * xy.back().transpose();
       }
-      std::vector<double> dmin(candidates.size(), std::numeric_limits<double>::infinity());
-      chosen.push_back(start);
-      while (static_cast<int>(chosen.size()) < options.max_contacts_per_link) {
-        const Eigen::Vector3d& last = candidates[chosen.back()].p_W;
+      cov /= static_cast<double>(candidates.size());
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      const Eigen::Vector2d e1 = eig.eigenvectors().col(1), e2 = eig.eigenvectors().col(0);
+      const double s1 = std::sqrt(std::max(eig.eigenvalues()[1], 0.0));
+      const double s2 = std::max(std::sqrt(std::max(eig.eigenvalues()[0], 0.0)), 0.1 * s1);
+      const int M = options.max_contacts_per_link;
+      for (int j = 0; j < M; ++j) {
+        const double theta = M_PI / 4 + 2 * M_PI * j / M;
         std::size_t best = 0;
-        double best_d = -1;
+        double best_score = -std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < candidates.size(); ++i) {
-          dmin[i] = std::min(dmin[i], (candidates[i].p_W - last).norm());
-          if (dmin[i] > best_d) {
-            best_d = dmin[i];
+          const double score = std::cos(theta) * xy[i].dot(e1) / s1 + std::sin(theta) * xy[i].dot(e2) / s2;
+          if (score > best_score + 1e-12) {
+            best_score = score;
             best = i;
           }
         }
-        if (best_d < options.min_contact_separation || best_d <= 0) break;
-        chosen.push_back(best);
+        bool separate = true;
+        for (std::size_t c : chosen) {
+          if ((candidates[c].p_W - candidates[best].p_W).norm() < options.min_contact_separation) separate = false;
+        }
+        if (separate) chosen.push_back(best);
       }
-      if (chosen.size() == 1) chosen = {0};  // a point-like patch: keep the true nearest point
-    } else {
-      chosen = {0};
     }
+    if (chosen.empty()) chosen = {0};  // a point-like patch: the true nearest point
     for (std::size_t i : chosen) {
       HandContact hc;
       hc.link = l;
@@ -160,6 +178,7 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
                         const Eigen::VectorXd& q_preshape, const ClosingOptions& options) {
   options.Validate();
   kinematics::CheckJointVector(hand, q_preshape, "pre-shape joint values");
+  GRASPQ_THROW_UNLESS(X_WH.matrix().allFinite(), "wrist pose is not finite");
   const int nq = hand.nq();
   const int nl = static_cast<int>(hand.links.size());
   GRASPQ_THROW_UNLESS(scene.link_count() == nl, "collision scene has ", scene.link_count(), " links, hand ",
@@ -168,41 +187,50 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
   ClosingStats& st = result.stats;
   result.q_preshape = kinematics::ClampToLimits(hand, q_preshape);
   Eigen::VectorXd q = result.q_preshape;
-  kinematics::LinkPoses X, Xs;
+  Eigen::Isometry3d X_wrist = X_WH;
+  // Link poses in the hand frame (Xh) and in world (Xw = X_wrist · Xh).
+  kinematics::LinkPoses Xh, Xw, Xh_s, Xw_s;
+  auto to_world = [](const Eigen::Isometry3d& wrist, const kinematics::LinkPoses& in, kinematics::LinkPoses* out) {
+    out->resize(in.size());
+    for (std::size_t l = 0; l < in.size(); ++l) (*out)[l] = wrist * in[l];
+  };
   {
     ScopedTimer t(&st.kinematics_seconds);
-    kinematics::ForwardKinematics(hand, X_WH, q, &X);
+    kinematics::ForwardKinematics(hand, Eigen::Isometry3d::Identity(), q, &Xh);
+    to_world(X_wrist, Xh, &Xw);
     ++st.fk_evaluations;
   }
   std::vector<int> geometry_links;
   for (int l = 0; l < nl; ++l) {
     if (scene.HasGeometry(l)) geometry_links.push_back(l);
   }
+  auto finish_rejected = [&](ClosingStatus status) {
+    result.status = status;
+    result.q = q;
+    result.X_WH = X_wrist;
+    return result;
+  };
   // 1. Pre-shape check.
   std::vector<std::vector<int>> partners(static_cast<std::size_t>(nl));
   {
     ScopedTimer t(&st.collision_seconds);
     for (int l : geometry_links) {
       ++st.collision_checks;
-      if (scene.CollidesWithObject(l, X[static_cast<std::size_t>(l)])) {
-        result.status = ClosingStatus::kPreshapeHitsObject;
-        result.q = q;
-        return result;
+      if (scene.CollidesWithObject(l, Xw[static_cast<std::size_t>(l)])) {
+        return finish_rejected(ClosingStatus::kPreshapeHitsObject);
       }
     }
     for (int l : geometry_links) {
       ++st.collision_checks;
-      if (scene.CollidingObstacle(l, X[static_cast<std::size_t>(l)]) >= 0) {
-        result.status = ClosingStatus::kPreshapeHitsObstacle;
-        result.q = q;
-        return result;
+      if (scene.CollidingObstacle(l, Xw[static_cast<std::size_t>(l)]) >= 0) {
+        return finish_rejected(ClosingStatus::kPreshapeHitsObstacle);
       }
     }
     if (options.self_collision) {
       for (const auto& [a, b] : hand.self_collision_pairs) {
         if (!scene.HasGeometry(a) || !scene.HasGeometry(b)) continue;
         ++st.collision_checks;
-        if (scene.LinksCollide(a, X[static_cast<std::size_t>(a)], b, X[static_cast<std::size_t>(b)])) continue;
+        if (scene.LinksCollide(a, Xw[static_cast<std::size_t>(a)], b, Xw[static_cast<std::size_t>(b)])) continue;
         partners[static_cast<std::size_t>(a)].push_back(b);
         partners[static_cast<std::size_t>(b)].push_back(a);
       }
@@ -211,22 +239,54 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
   std::vector<std::vector<bool>> moves(static_cast<std::size_t>(nl));
   for (int l : geometry_links) moves[static_cast<std::size_t>(l)] = kinematics::CoordinatesMovingLink(hand, l);
   const Eigen::VectorXd lower = kinematics::LowerLimits(hand), upper = kinematics::UpperLimits(hand);
+  Eigen::VectorXd unit_step(nq);
+  std::vector<bool> rigid(static_cast<std::size_t>(nq), false);  // driven by a non-adaptive closing actuator
+  for (int k = 0; k < nq; ++k) {
+    const auto type = hand.joints[static_cast<std::size_t>(hand.q_joints[static_cast<std::size_t>(k)])].type;
+    unit_step[k] = type == kinematics::JointType::kPrismatic ? options.linear_step : options.step;
+    for (const auto& a : hand.actuators) {
+      if (!a.adaptive && a.closing_sign != 0 && a.ratios.size() == nq && a.ratios[k] != 0) {
+        rigid[static_cast<std::size_t>(k)] = true;
+      }
+    }
+  }
+  auto moved_by_rigid = [&](int link) {
+    const auto& mv = moves[static_cast<std::size_t>(link)];
+    for (int k = 0; k < nq; ++k) {
+      if (mv[static_cast<std::size_t>(k)] && rigid[static_cast<std::size_t>(k)]) return true;
+    }
+    return false;
+  };
 
   std::vector<bool> blocked(static_cast<std::size_t>(nq), false);
-  std::vector<int> moving;
+  int anchor = -1;
+  Eigen::Isometry3d X_W_anchor = Eigen::Isometry3d::Identity();
+  std::vector<int> checked;
   std::vector<Hit> hits, hits_hi;
-  // Collision test of the moving links at q + s·dq; fills *out with what they hit.
+  auto block_link = [&](int link) {
+    const auto& mv = moves[static_cast<std::size_t>(link)];
+    for (int k = 0; k < nq; ++k) {
+      if (mv[static_cast<std::size_t>(k)]) blocked[static_cast<std::size_t>(k)] = true;
+    }
+  };
+  // Configuration at q + s·dq: joint values, hand-frame poses and the wrist (which follows the anchor).
+  auto pose_at = [&](const Eigen::VectorXd& dq, double s, Eigen::VectorXd* qs, Eigen::Isometry3d* wrist) {
+    *qs = (q + s * dq).cwiseMax(lower).cwiseMin(upper);
+    ScopedTimer t(&st.kinematics_seconds);
+    kinematics::ForwardKinematics(hand, Eigen::Isometry3d::Identity(), *qs, &Xh_s);
+    ++st.fk_evaluations;
+    *wrist = anchor < 0 ? X_wrist : Eigen::Isometry3d(X_W_anchor * Xh_s[static_cast<std::size_t>(anchor)].inverse());
+    to_world(*wrist, Xh_s, &Xw_s);
+  };
+  // Collision test of the checked links at q + s·dq; fills *out with what they hit.
   auto collides_at = [&](const Eigen::VectorXd& dq, double s, std::vector<Hit>* out) {
     out->clear();
-    const Eigen::VectorXd qs = (q + s * dq).cwiseMax(lower).cwiseMin(upper);
-    {
-      ScopedTimer t(&st.kinematics_seconds);
-      kinematics::ForwardKinematics(hand, X_WH, qs, &Xs);
-      ++st.fk_evaluations;
-    }
+    Eigen::VectorXd qs;
+    Eigen::Isometry3d wrist;
+    pose_at(dq, s, &qs, &wrist);
     ScopedTimer t(&st.collision_seconds);
-    for (int l : moving) {
-      const Eigen::Isometry3d& X_WL = Xs[static_cast<std::size_t>(l)];
+    for (int l : checked) {
+      const Eigen::Isometry3d& X_WL = Xw_s[static_cast<std::size_t>(l)];
       ++st.collision_checks;
       if (scene.CollidesWithObject(l, X_WL)) {
         out->push_back({l, HitKind::kObject});
@@ -239,11 +299,14 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
       }
       for (int m : partners[static_cast<std::size_t>(l)]) {
         ++st.collision_checks;
-        if (scene.LinksCollide(l, X_WL, m, Xs[static_cast<std::size_t>(m)])) {
+        if (scene.LinksCollide(l, X_WL, m, Xw_s[static_cast<std::size_t>(m)])) {
           out->push_back({l, HitKind::kSelf});
           break;
         }
       }
+    }
+    if (anchor >= 0 && (wrist.translation() - X_WH.translation()).norm() > options.max_wrist_shift) {
+      out->push_back({anchor, HitKind::kObject});  // the self-centring range is used up
     }
     return !out->empty();
   };
@@ -256,45 +319,64 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
       ScopedTimer t(&st.kinematics_seconds);
       qd = kinematics::ClosingVelocity(hand, q, blocked);
     }
-    const double fastest = qd.size() > 0 ? qd.cwiseAbs().maxCoeff() : 0.0;
-    if (!(fastest > 1e-12)) break;
+    // Scale: the coordinate that reaches its step first moves exactly its step.
+    double scale = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < nq; ++k) {
+      if (std::abs(qd[k]) > 1e-12) scale = std::min(scale, unit_step[k] / std::abs(qd[k]));
+    }
+    if (!std::isfinite(scale)) break;
     if (st.steps >= options.max_steps) {
       result.status = ClosingStatus::kStepLimit;
       break;
     }
     ++st.steps;
-    const Eigen::VectorXd dq = qd * (options.step / fastest);
-    moving.clear();
+    const Eigen::VectorXd dq = qd * scale;
+    checked.clear();
     for (int l : geometry_links) {
+      if (l == anchor) continue;
+      if (anchor >= 0) {  // the wrist moves: every link moves
+        checked.push_back(l);
+        continue;
+      }
       const auto& mv = moves[static_cast<std::size_t>(l)];
       for (int k = 0; k < nq; ++k) {
-        if (mv[static_cast<std::size_t>(k)] && qd[k] != 0) {
-          moving.push_back(l);
+        if (mv[static_cast<std::size_t>(k)] && std::abs(qd[k]) > 1e-12) {
+          checked.push_back(l);
           break;
         }
       }
     }
-    if (!collides_at(dq, 1.0, &hits)) {
-      q = (q + dq).cwiseMax(lower).cwiseMin(upper);
-      continue;
-    }
-    double lo = 0, hi = 1;
-    hits_hi = hits;
-    for (int it = 0; it < options.bisection_iterations; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (collides_at(dq, mid, &hits)) {
-        hi = mid;
-        hits_hi = hits;
-      } else {
-        lo = mid;
+    double accepted = 1.0;
+    if (collides_at(dq, 1.0, &hits)) {
+      double lo = 0, hi = 1;
+      hits_hi = hits;
+      for (int it = 0; it < options.bisection_iterations; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (collides_at(dq, mid, &hits)) {
+          hi = mid;
+          hits_hi = hits;
+        } else {
+          lo = mid;
+        }
       }
+      accepted = lo;
+    } else {
+      hits_hi.clear();
     }
-    q = (q + lo * dq).cwiseMax(lower).cwiseMin(upper);
+    Eigen::VectorXd q_new;
+    pose_at(dq, accepted, &q_new, &X_wrist);
+    q = q_new;
+    Xh = Xh_s;
+    Xw = Xw_s;
     for (const Hit& h : hits_hi) {
-      const auto& mv = moves[static_cast<std::size_t>(h.link)];
-      for (int k = 0; k < nq; ++k) {
-        if (mv[static_cast<std::size_t>(k)]) blocked[static_cast<std::size_t>(k)] = true;
+      if (h.kind == HitKind::kObject && h.link != anchor && anchor < 0 && options.wrist_compliance &&
+          moved_by_rigid(h.link)) {
+        anchor = h.link;
+        X_W_anchor = Xw[static_cast<std::size_t>(h.link)];
+        AddUnique(&result.object_links, h.link);
+        continue;
       }
+      block_link(h.link);
       switch (h.kind) {
         case HitKind::kObject: AddUnique(&result.object_links, h.link); break;
         case HitKind::kObstacle: AddUnique(&result.obstacle_links, h.link); break;
@@ -303,8 +385,10 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
     }
   }
   result.q = q;
+  result.X_WH = X_wrist;
+  result.anchor_link = anchor;
   // 3. Contacts.
-  result.contacts = ExtractContacts(hand, object, scene, X_WH, q, options, &st);
+  result.contacts = ExtractContacts(hand, object, scene, X_wrist, q, options, &st);
   return result;
 }
 

@@ -49,7 +49,14 @@ using Geometry = fcl::CollisionGeometryd;
 struct Shape {
   std::shared_ptr<Geometry> geometry;
   Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  // bounding-sphere centre in L
+  double radius = 0;                              // bounding-sphere radius [m]
 };
+
+/// Squared distance from p to the box.
+double SquaredDistanceToBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
+  return (p - p.cwiseMax(box.min()).cwiseMin(box.max())).squaredNorm();
+}
 
 int Steps(double extent, double spacing, int lo, int hi) {
   return std::clamp(static_cast<int>(std::ceil(extent / spacing)) + 1, lo, hi);
@@ -140,6 +147,7 @@ struct CollisionScene::Impl {
   std::vector<std::vector<Eigen::Vector3d>> probes;  // per link, in L
   std::shared_ptr<const objects::CollisionMesh> object;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  Eigen::AlignedBox3d object_box_W;  // world AABB of the object's vertices (broad phase)
   std::vector<Obstacle> obstacles;
   std::vector<std::shared_ptr<Geometry>> obstacle_geometry;
   std::vector<Eigen::Isometry3d> X_W_obstacle;
@@ -155,6 +163,7 @@ CollisionScene::CollisionScene(const kinematics::HandModel& hand, const objects:
   impl_->object = object.collision_geometry();
   GRASPQ_DEMAND(impl_->object != nullptr, "object ", object.name(), " has no collision geometry");
   impl_->X_WO = X_WO;
+  for (const auto& v : object.mesh().vertices) impl_->object_box_W.extend(X_WO * v);
   impl_->obstacles = obstacles;
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const Obstacle& o = obstacles[i];
@@ -195,6 +204,10 @@ CollisionScene::CollisionScene(const kinematics::HandModel& hand, const objects:
       }
       for (const auto& p : local) impl_->probes[l].push_back(c.X_LG * p);
       s.geometry->computeLocalAABB();
+      // Bounding sphere of the shape from its local AABB (FCL's aabb_local, in G).
+      const auto& box = s.geometry->aabb_local;
+      s.p_L = c.X_LG * Eigen::Vector3d(0.5 * (box.min_ + box.max_));
+      s.radius = 0.5 * (box.max_ - box.min_).norm();
       impl_->shapes[l].push_back(std::move(s));
     }
   }
@@ -213,6 +226,7 @@ bool CollisionScene::HasGeometry(int link) const {
 bool CollisionScene::CollidesWithObject(int link, const Eigen::Isometry3d& X_WL) const {
   fcl::CollisionRequestd request;
   for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+    if (SquaredDistanceToBox(impl_->object_box_W, X_WL * s.p_L) > s.radius * s.radius) continue;
     fcl::CollisionResultd result;
     const fcl::Transform3d X_WG = X_WL * s.X_LG;
     if (fcl::collide(s.geometry.get(), X_WG, impl_->object.get(), impl_->X_WO, request, result) > 0) return true;
@@ -223,7 +237,18 @@ bool CollisionScene::CollidesWithObject(int link, const Eigen::Isometry3d& X_WL)
 int CollisionScene::CollidingObstacle(int link, const Eigen::Isometry3d& X_WL) const {
   fcl::CollisionRequestd request;
   for (std::size_t o = 0; o < impl_->obstacle_geometry.size(); ++o) {
+    const Obstacle& ob = impl_->obstacles[o];
     for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+      const Eigen::Vector3d c = X_WL * s.p_L;
+      if (ob.type == Obstacle::Type::kHalfspace) {
+        const double h = ob.normal_W.dot(c) - ob.offset;  // height above the solid's boundary
+        if (h > s.radius) continue;
+        if (h < -s.radius) return static_cast<int>(o);
+      } else {
+        const Eigen::Vector3d c_B = ob.X_WB.inverse() * c;
+        const Eigen::AlignedBox3d box(-0.5 * ob.size, 0.5 * ob.size);
+        if (SquaredDistanceToBox(box, c_B) > s.radius * s.radius) continue;
+      }
       fcl::CollisionResultd result;
       const fcl::Transform3d X_WG = X_WL * s.X_LG;
       if (fcl::collide(s.geometry.get(), X_WG, impl_->obstacle_geometry[o].get(), impl_->X_W_obstacle[o], request,
@@ -239,7 +264,10 @@ bool CollisionScene::LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, c
   fcl::CollisionRequestd request;
   for (const Shape& sa : impl_->shapes[static_cast<std::size_t>(a)]) {
     const fcl::Transform3d X_WGa = X_Wa * sa.X_LG;
+    const Eigen::Vector3d ca = X_Wa * sa.p_L;
     for (const Shape& sb : impl_->shapes[static_cast<std::size_t>(b)]) {
+      const double r = sa.radius + sb.radius;
+      if ((X_Wb * sb.p_L - ca).squaredNorm() > r * r) continue;
       fcl::CollisionResultd result;
       const fcl::Transform3d X_WGb = X_Wb * sb.X_LG;
       if (fcl::collide(sa.geometry.get(), X_WGa, sb.geometry.get(), X_WGb, request, result) > 0) return true;

@@ -62,17 +62,28 @@ PreshapeModel::PreshapeModel(const kinematics::HandModel& hand, const PreshapeOp
     upper_.resize(na);
     for (int a = 0; a < na; ++a) {
       const auto& act = hand.actuators[static_cast<std::size_t>(a)];
-      matrix_.col(a) = act.closing_sign * act.ratios;
-      double u_close = std::numeric_limits<double>::infinity();
+      const bool closing = act.closing_sign != 0;
+      matrix_.col(a) = (closing ? act.closing_sign : 1.0) * act.ratios;
+      // Range of u keeping every driven joint inside its limits (u = 0 is the open posture).
+      double u_lo = -std::numeric_limits<double>::infinity(), u_hi = std::numeric_limits<double>::infinity();
       for (int k = 0; k < nq; ++k) {
         const double rate = matrix_(k, a);
         if (rate == 0) continue;
-        const double limit = rate > 0 ? q_upper_[k] : q_lower_[k];
-        const double u = std::isfinite(limit) ? (limit - base_[k]) / rate : M_PI / 2 / std::abs(rate);
-        u_close = std::min(u_close, std::max(0.0, u));
+        const double to_upper = std::isfinite(q_upper_[k]) ? (q_upper_[k] - base_[k]) / rate : M_PI / 2 / std::abs(rate);
+        const double to_lower = std::isfinite(q_lower_[k]) ? (q_lower_[k] - base_[k]) / rate : -M_PI / 2 / std::abs(rate);
+        u_hi = std::min(u_hi, std::max(to_upper, to_lower));
+        u_lo = std::max(u_lo, std::min(to_upper, to_lower));
       }
-      if (!std::isfinite(u_close)) u_close = 0;
-      upper_[a] = options.actuator_fraction * u_close;
+      if (!std::isfinite(u_hi) || !std::isfinite(u_lo) || u_hi < u_lo) u_lo = u_hi = 0;
+      if (closing) {
+        // Closing actuators: from the open posture up to a fraction of the way to the closing limit.
+        lower_[a] = 0;
+        upper_[a] = options.actuator_fraction * std::max(0.0, u_hi);
+      } else {
+        // Non-closing actuators (spread, scissor): anywhere in their range.
+        lower_[a] = std::min(0.0, u_lo);
+        upper_[a] = std::max(0.0, u_hi);
+      }
       labels_.push_back(act.name);
     }
     open_ = Eigen::VectorXd::Zero(na);

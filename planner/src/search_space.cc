@@ -31,6 +31,11 @@ void SearchBounds::Validate() const {
   GRASPQ_THROW_UNLESS(activation_lower.size() >= 1, "search bounds: activation dimension must be >= 1");
   GRASPQ_THROW_UNLESS(activation_lower.size() == activation_upper.size(), "search bounds: activation_lower has ",
                       activation_lower.size(), " entries, activation_upper ", activation_upper.size());
+  for (std::size_t i = 0; i < palm_exclusions.size(); ++i) {
+    GRASPQ_THROW_UNLESS(palm_exclusions[i].allFinite() && std::abs(palm_exclusions[i].head<3>().norm() - 1) < 1e-6,
+                        "search bounds: palm exclusion ", i, " needs a unit normal and a finite offset, got ",
+                        palm_exclusions[i].transpose());
+  }
   for (Eigen::Index i = 0; i < activation_lower.size(); ++i) {
     GRASPQ_THROW_UNLESS(std::isfinite(activation_lower[i]) && std::isfinite(activation_upper[i]) &&
                             activation_lower[i] <= activation_upper[i],
@@ -74,15 +79,20 @@ class MixedSampler final : public ob::StateSampler {
   bool last_was_approach() const { return last_approach_; }
 
   void sampleUniform(ob::State* state) override {
-    if (surface_ != nullptr && !surface_->cumulative.empty() && rng_.uniform01() < options_->approach_ratio) {
-      SampleApproach(state);
-      last_approach_ = true;
-    } else {
-      SampleUniformState(state);
-      last_approach_ = false;
+    for (int attempt = 0; attempt < 32; ++attempt) {
+      if (surface_ != nullptr && !surface_->cumulative.empty() && rng_.uniform01() < options_->approach_ratio) {
+        SampleApproach(state);
+        last_approach_ = true;
+      } else {
+        SampleUniformState(state);
+        last_approach_ = false;
+      }
+      space_->enforceBounds(state);
+      if (PalmAllowed(state)) break;
     }
-    space_->enforceBounds(state);
   }
+
+  void SetExclusions(const std::vector<Eigen::Vector4d>* exclusions) { exclusions_ = exclusions; }
 
   void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
     Near(state, near, distance, distance, distance);
@@ -202,6 +212,19 @@ class MixedSampler final : public ob::StateSampler {
     SampleActivation(state);
   }
 
+  bool PalmAllowed(ob::State* state) const {
+    if (exclusions_ == nullptr || exclusions_->empty()) return true;
+    const auto* se3 = Se3(state);
+    const auto& r = se3->rotation();
+    const Eigen::Quaterniond q = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized();
+    const Eigen::Vector3d p = Eigen::Vector3d(se3->getX(), se3->getY(), se3->getZ()) + q * frame_->p_HP;
+    for (const auto& h : *exclusions_) {
+      if (h.head<3>().dot(p) <= h[3]) return false;
+    }
+    return true;
+  }
+
+  const std::vector<Eigen::Vector4d>* exclusions_ = nullptr;
   const Surface* surface_;
   const ApproachFrame* frame_;
   const SamplerOptions* options_;
@@ -248,6 +271,7 @@ struct GraspSearchSpace::Impl {
   std::unique_ptr<MixedSampler> MakeSampler(std::uint32_t seed) const {
     auto sampler = std::make_unique<MixedSampler>(space.get(), &surface, &frame, &options);
     sampler->Seed(seed);
+    sampler->SetExclusions(&bounds.palm_exclusions);
     return sampler;
   }
 };

@@ -7,16 +7,25 @@
 ///     (self-collisions present in the pre-shape are ignored from then on).
 ///  2. Closing: the wrist and the object are fixed. Each step moves the joints along the hand's closing
 ///     velocity (kinematics::ClosingVelocity: Σ closing_sign·ratios over the actuators, restricted to
-///     unblocked joints) so that the fastest joint moves `step`. If a moving link would intersect the
+///     unblocked joints) scaled so that no revolute joint moves more than `step` and no prismatic joint
+///     more than `linear_step`. If a moving link would intersect the
 ///     object, an obstacle or another link (self-collision pairs), the step is bisected to the last
 ///     collision-free fraction, and the coordinates that move the hit link are blocked: the link stops,
 ///     the joints distal to it keep closing (adaptive underactuated wrapping; a non-adaptive actuator
 ///     stops entirely, as ClosingVelocity defines). Joints stop at their limits.
+///     Rigid couplings (non-adaptive actuators, e.g. the two mimic jaws of a parallel gripper) would stop
+///     at the first touch and never squeeze an object that is not exactly centred. With
+///     `wrist_compliance`, the first link of such an actuator that touches the object becomes an anchor:
+///     the actuator keeps closing and the wrist follows so that the anchor stays in place (a compliant
+///     wrist, or equivalently the object sliding with the first jaw), until another link touches; all
+///     links are then collision-checked, since the whole hand moves. The final wrist pose is returned.
 ///  3. Contacts: every link whose geometry is within `contact_tolerance` of the object contributes up to
 ///     `max_contacts_per_link` contact points approximating its contact region: the link's probe points
 ///     that lie within `patch_tolerance` of the object surface (plus FCL's nearest point), projected onto
-///     the surface, picked by farthest-point selection with spacing ≥ `min_contact_separation`. Each
-///     contact has the object's inward face normal at that point.
+///     the surface; the points kept are the extremes of the patch along `max_contacts_per_link` directions
+///     in its principal (PCA) frame — the corners of a rectangular patch, the ends of a line contact —
+///     with spacing ≥ `min_contact_separation` (a patch smaller than that gives the single nearest point).
+///     Each contact has the object's inward face normal at that point.
 
 #include <string>
 #include <vector>
@@ -32,7 +41,8 @@ namespace graspq::planner {
 
 /// Options of CloseHand.
 struct ClosingOptions {
-  double step = 0.02;                ///< Largest joint increment per step [rad | m], > 0.
+  double step = 0.02;                ///< Largest revolute joint increment per step [rad], > 0.
+  double linear_step = 0.001;        ///< Largest prismatic joint increment per step [m], > 0.
   int bisection_iterations = 7;      ///< Bisections of a colliding step (resolution step / 2^n), ≥ 1.
   int max_steps = 600;               ///< Safety cap on closing steps, ≥ 1.
   double contact_tolerance = 1e-3;   ///< A link within this distance of the object touches it [m], > 0.
@@ -40,6 +50,8 @@ struct ClosingOptions {
   int max_contacts_per_link = 4;     ///< Contact points per touching link, ≥ 1.
   double min_contact_separation = 0.005;  ///< Spacing of the contact points of one link [m], ≥ 0.
   bool self_collision = true;        ///< Block links that would hit another link (HandModel::self_collision_pairs).
+  bool wrist_compliance = true;      ///< Self-centring of rigid couplings (see the file comment).
+  double max_wrist_shift = 0.05;     ///< Largest wrist displacement of the self-centring [m], ≥ 0.
   /// Throws InputError naming the field if a value is out of range.
   void Validate() const;
 };
@@ -79,6 +91,8 @@ struct ClosingResult {
   ClosingStatus status = ClosingStatus::kClosed;
   Eigen::VectorXd q_preshape;         ///< nq pre-shape joint values (clamped into the limits).
   Eigen::VectorXd q;                  ///< nq joint values after closing.
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< Wrist pose after closing (moves only with wrist_compliance).
+  int anchor_link = -1;               ///< Link the wrist followed (wrist_compliance), -1 if none.
   std::vector<int> object_links;      ///< Links that stopped on the object, in order of contact.
   std::vector<int> obstacle_links;    ///< Links that stopped on an obstacle.
   std::vector<int> self_blocked_links;  ///< Links that stopped on another link.

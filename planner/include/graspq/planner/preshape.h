@@ -6,7 +6,8 @@
 ///    ±`synergy_range` when the basis carries no variances.
 ///  - Actuator pre-shape (otherwise): q = clamp(q_open + Σ_a closing_sign_a · ratios_a · u_a) with
 ///    u_a ∈ [0, actuator_fraction · u_close_a], where u_close_a is the actuator input that brings its
-///    first driven joint from the open posture to its closing limit.
+///    first driven joint from the open posture to its closing limit. Actuators with closing_sign 0
+///    (spread, scissor) range over all inputs that keep their joints within limits.
 /// clamp() is the projection onto the joint limits.
 
 #include <string>

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -35,6 +36,9 @@ struct SearchBounds {
   Eigen::AlignedBox3d position;     ///< Bounds on the wrist position p_WH [m] (world).
   Eigen::VectorXd activation_lower;  ///< Lower bounds of z (size nz ≥ 1).
   Eigen::VectorXd activation_upper;  ///< Upper bounds of z (size nz), ≥ lower.
+  /// Half-spaces {p : n·p ≤ d} (stored as (n, d), n unit, world) where the palm centre must not be, e.g.
+  /// below a table. A draw that puts it there is redrawn (up to 32 times, from the same seeded RNG).
+  std::vector<Eigen::Vector4d> palm_exclusions;
   /// Throws InputError naming the field if sizes differ, nz = 0, a bound is not finite, or lower > upper.
   void Validate() const;
 };

@@ -1,0 +1,235 @@
+#pragma once
+/// \file
+/// graspq's grasp planner: samples wrist poses and pre-shape activations (GraspSearchSpace), closes the
+/// hand on the object (CloseHand), scores the grasps (EvaluateObjective) with early rejection, refines the
+/// best ones with NLopt, keeps the top-K distinct grasps, computes all their measures and checks their
+/// approach with OMPL. docs/planner.md describes the algorithm, the closing model and its limits.
+///
+/// Determinism: candidate i is drawn from an OMPL sampler seeded with DeriveSeed(seed, i); candidates are
+/// evaluated in batches of `batch_size` whose early-rejection threshold is fixed before the batch starts,
+/// and merged by index. The result is therefore a function of (problem, options without `threads`) and
+/// the number of batches evaluated: it does not depend on the thread count. When the sample budget ends
+/// the search, it is fully reproducible; when the time limit ends it, the number of batches is whatever
+/// fitted in the time (reported), and a rerun with `max_samples` = that count reproduces the result.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "graspq/kinematics/hand_model.h"
+#include "graspq/objects/object_model.h"
+#include "graspq/planner/approach.h"
+#include "graspq/planner/closing.h"
+#include "graspq/planner/collision.h"
+#include "graspq/planner/preshape.h"
+#include "graspq/planner/refine.h"
+#include "graspq/planner/scoring.h"
+#include "graspq/planner/search_space.h"
+
+namespace graspq::planner {
+
+/// Where the object is and what else is in the world.
+struct PlanningScene {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< Object pose in world.
+  std::vector<Obstacle> obstacles;                         ///< E.g. Obstacle::Table(0).
+  /// Throws InputError if X_WO is not a finite rigid transform or an obstacle is invalid.
+  void Validate() const;
+};
+
+/// The object resting on a table at height `table_height` [m]: X_WO translates the object so that its
+/// bounding box's lowest point is on the table and its bounding-box centre is above the world origin;
+/// the obstacles are {Obstacle::Table(table_height)}.
+PlanningScene ObjectOnTable(const objects::ObjectModel& object, double table_height = 0.0);
+
+/// Local refinement of the best candidates.
+struct RefinementOptions {
+  bool enabled = true;
+  int candidates = 0;              ///< How many of the best distinct candidates to refine (0: 2·grasps).
+  double position_radius = 0.01;   ///< Box half-width of the wrist position offset [m], > 0.
+  double angle_radius = 0.15;      ///< Box half-width of the wrist rotation vector [rad], > 0.
+  double activation_fraction = 0.15;  ///< Box half-width of the activation offset, fraction of its range.
+  RefineOptions nlopt;             ///< Algorithm (SBPLX) and evaluations per candidate.
+  /// Throws InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
+/// Options of PlanGrasps. Defaults are a sensible interactive run.
+struct PlannerOptions {
+  Objective objective = Objective::kQU;
+  int grasps = 5;                  ///< K, grasps to return (≥ 1).
+  double time_limit = 30.0;        ///< Wall-clock budget of the search [s] (> 0), see the file comment.
+  int max_samples = 2000;          ///< Sample budget (≥ 1).
+  std::uint64_t seed = 1;          ///< Seed of every random choice.
+  int threads = 0;                 ///< Worker threads (0: all cores). Does not change the result.
+  int batch_size = 32;             ///< Candidates per batch (fixed: part of the result's definition).
+  /// Sampler: approach ratio, stand-off range (standoff_max < 0: the hand's reach, see docs), cone.
+  SamplerOptions sampler;
+  bool auto_standoff = true;       ///< Use [0, reach] of the hand as stand-off range (reach from its geometry).
+  /// A sampled pre-grasp whose hand intersects the object is moved back along the approach axis in steps of
+  /// `retreat_step` until it is free, by at most the hand's reach (else it is rejected). 0 disables it.
+  double retreat_step = 0.005;
+  PreshapeOptions preshape;
+  ClosingOptions closing;
+  ScoringOptions scoring;
+  RefinementOptions refinement;
+  double distinct_distance = 0.02;     ///< Returned grasps are ≥ this apart in PoseDistance [m].
+  double distinct_angle_scale = 0.05;  ///< Length per radian in PoseDistance [m/rad].
+  ApproachOptions approach;
+  /// Throws InputError naming the field (e.g. "grasps", "closing.step") if a value is out of range.
+  void Validate() const;
+};
+
+/// Per-phase timings [s]. closing/kinematics/quality are summed over worker threads (CPU-like).
+struct PhaseTimes {
+  double closing = 0;     ///< FCL collision and distance queries, surface queries.
+  double kinematics = 0;  ///< Forward kinematics, closing velocities, Jacobians, grasp model assembly.
+  double quality = 0;     ///< Objective and measures.
+  /// Component-wise sum.
+  PhaseTimes& operator+=(const PhaseTimes& o) {
+    closing += o.closing;
+    kinematics += o.kinematics;
+    quality += o.quality;
+    return *this;
+  }
+};
+
+/// One returned grasp.
+struct PlannedGrasp {
+  int rank = 0;                      ///< 1 = best.
+  std::uint64_t candidate = 0;       ///< Index of the sample it came from.
+  bool refined = false;              ///< True if NLopt improved it.
+  GraspSample sample;                ///< Pre-grasp: wrist pose and activation z as sampled (or refined).
+  /// Wrist pose of the grasp (= sample.X_WH unless the closing's wrist compliance moved it).
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd q_preshape;        ///< nq pre-shape joint values.
+  Eigen::VectorXd q;                 ///< nq joint values after closing.
+  std::vector<HandContact> contacts; ///< Contacts from the closing model.
+  GraspModel model;                  ///< The quality grasp and the robustness inputs.
+  double score = 0;                  ///< Objective value.
+  GraspMeasures measures;            ///< Q_S, Q_F, Q_U (+ PCR, PGR for robustness objectives).
+  bool force_closure = false;        ///< measures.q_u is force closure.
+  ApproachResult approach;           ///< Approach check.
+  PhaseTimes times;                  ///< Time spent on this grasp's final evaluation and measures.
+};
+
+/// How the planning ended.
+enum class PlanStatus {
+  kSuccess,         ///< `grasps` grasps with a positive objective were found.
+  kPartial,         ///< Fewer than `grasps`, but at least one.
+  kNoGraspFound,    ///< None with a positive objective (e.g. no force-closure grasp for Q).
+};
+
+/// "success", "partial", "no_grasp_found".
+const char* PlanStatusName(PlanStatus status);
+
+/// Counters and timings of a run.
+struct PlanSummary {
+  std::uint64_t samples = 0;         ///< Candidates drawn and evaluated.
+  std::uint64_t approach_samples = 0;  ///< Of which from the approach proposal.
+  std::uint64_t accepted = 0;        ///< Candidates with a positive objective.
+  std::map<std::string, std::uint64_t> rejections;  ///< Reason → count (docs/planner.md lists them).
+  int batches = 0;                   ///< Batches evaluated.
+  std::string stop_reason;           ///< "sample_budget" or "time_limit".
+  int refined = 0;                   ///< Candidates refined.
+  int refine_improved = 0;           ///< Of which NLopt improved.
+  std::uint64_t refine_evaluations = 0;  ///< Objective evaluations made by NLopt.
+  double sampling_seconds = 0;       ///< Wall time of the sampling phase.
+  double refine_seconds = 0;         ///< Wall time of the refinement.
+  double measures_seconds = 0;       ///< Wall time of the final measures.
+  double approach_seconds = 0;       ///< Wall time of the approach checks.
+  double total_seconds = 0;          ///< Wall time of PlanGrasps.
+  double evaluations_per_second = 0; ///< samples / sampling_seconds.
+  PhaseTimes times;                  ///< Summed over threads, sampling + refinement.
+  std::uint64_t collision_checks = 0;  ///< FCL queries.
+  std::uint64_t seed = 0;
+  int threads = 1;
+  double reach = 0;                  ///< Hand reach along the approach axis used for the stand-off [m].
+  std::map<std::string, std::string> versions;  ///< graspq and third-party versions.
+};
+
+/// Result of PlanGrasps.
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoGraspFound;
+  std::vector<PlannedGrasp> grasps;  ///< Best first, pairwise distinct.
+  PlanSummary summary;
+  ApproachFrame approach_frame;      ///< Palm centre and approach axis used.
+  std::string preshape_kind;         ///< "synergy" or "actuator".
+  std::string preshape_basis;        ///< Synergy basis name ("" for actuators).
+  std::vector<std::string> activation_labels;  ///< Names of the activation coordinates.
+};
+
+/// Progress of a run, reported between batches.
+struct PlanProgress {
+  double fraction = 0;              ///< max(samples / max_samples, elapsed / time_limit), ≤ 1.
+  std::uint64_t samples = 0;
+  std::uint64_t accepted = 0;
+  double best_score = 0;
+  std::string phase;                ///< "sampling", "refining", "measures", "approach".
+};
+
+/// Called from the calling thread between batches.
+using ProgressCallback = std::function<void(const PlanProgress&)>;
+
+/// The palm centre and approach axis of a hand, from its palm geometry and HandModel::approach_H:
+/// the palm centre is the centroid of the palm link's collision surface shifted along the approach
+/// axis to its outermost point (at the open posture). Also returns the hand's reach: the largest extent of
+/// the finger links' geometry beyond the palm centre along the approach axis at the open posture [m].
+ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach = nullptr);
+
+/// Plans grasps (file comment). Throws InputError on invalid options or scene; expected outcomes (no
+/// force-closure grasp, budget reached) are in the result.
+PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                      const PlanningScene& scene, const PlannerOptions& options,
+                      const ProgressCallback& progress = nullptr);
+
+/// Evaluates one candidate (closing + objective) exactly as the planner does; for tests and for the
+/// `graspq plan` re-evaluation of a given pose. `threshold` is the early-rejection bound.
+struct CandidateEvaluation {
+  GraspSample sample;               ///< The pre-grasp evaluated (the input, moved back if it had to retreat).
+  double retreat = 0;               ///< How far it was moved back along the approach axis [m].
+  ClosingResult closing;
+  std::optional<GraspModel> model;  ///< Set when the hand touched the object.
+  ObjectiveValue value;             ///< score and rejection.
+  std::string rejection;            ///< "" if accepted, else the reason (closing or objective).
+  PhaseTimes times;
+};
+
+/// The context PlanGrasps builds once (collision scene, pre-shape map, approach frame): exposed so that
+/// tests and benchmarks can evaluate candidates without a full run.
+class PlanningContext {
+ public:
+  /// Throws like PlanGrasps.
+  PlanningContext(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                  const PlanningScene& scene, const PlannerOptions& options);
+  ~PlanningContext();
+  PlanningContext(PlanningContext&&) noexcept;
+
+  /// Evaluates the sample (closing, contacts, grasp model, objective).
+  CandidateEvaluation Evaluate(const GraspSample& sample, double threshold = 0.0) const;
+  /// Draws candidate `index` of the run (seeded with DeriveSeed(options.seed, index)).
+  GraspSample Sample(std::uint64_t index) const;
+  /// The search space.
+  const GraspSearchSpace& space() const;
+  /// The collision scene.
+  const CollisionScene& collision() const;
+  /// The pre-shape map.
+  const PreshapeModel& preshape() const;
+  /// The approach frame.
+  const ApproachFrame& approach_frame() const;
+  /// The hand's reach [m].
+  double reach() const;
+
+ private:
+  friend PlanResult PlanGrasps(const kinematics::HandModel&, const objects::ObjectModel&, const PlanningScene&,
+                               const PlannerOptions&, const ProgressCallback&);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspq::planner

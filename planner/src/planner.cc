@@ -1,0 +1,535 @@
+#include "graspq/planner/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "graspq/common/error.h"
+#include "graspq/common/version.h"
+#include "graspq/kinematics/backend.h"
+#include "graspq/kinematics/forward_kinematics.h"
+#include "graspq/objects/backend.h"
+#include "graspq/planner/backend.h"
+#include "graspq/planner/parallel.h"
+#include "graspq/planner/selection.h"
+#include "graspq/quality/backend.h"
+
+namespace graspq::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Seed streams of DeriveSeed.
+constexpr std::uint64_t kStreamSample = 0;
+constexpr std::uint64_t kStreamApproach = 2;
+
+/// Support of a collision shape (in frame L) along the unit direction a_L: max over the shape of a·p.
+double ShapeSupport(const kinematics::CollisionShape& s, const Eigen::Vector3d& a_L) {
+  const Eigen::Vector3d a_G = s.X_LG.linear().transpose() * a_L;
+  const double c = s.X_LG.translation().dot(a_L);
+  switch (s.type) {
+    case kinematics::ShapeType::kBox: return c + 0.5 * s.box_size.cwiseProduct(a_G.cwiseAbs()).sum();
+    case kinematics::ShapeType::kSphere: return c + s.radius;
+    case kinematics::ShapeType::kCylinder: {
+      const double az = std::abs(a_G.z());
+      return c + s.radius * std::sqrt(std::max(0.0, 1 - az * az)) + 0.5 * s.length * az;
+    }
+    case kinematics::ShapeType::kMesh: return c;
+  }
+  return c;
+}
+
+Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& d) {
+  const Eigen::Vector3d other = std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return d.cross(other).normalized();
+}
+
+}  // namespace
+
+void PlanningScene::Validate() const {
+  GRASPQ_THROW_UNLESS(X_WO.matrix().allFinite() &&
+                          (X_WO.linear().transpose() * X_WO.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-6,
+                      "object pose X_WO must be a finite rigid transform");
+  for (std::size_t i = 0; i < obstacles.size(); ++i) obstacles[i].Validate(static_cast<int>(i));
+}
+
+PlanningScene ObjectOnTable(const objects::ObjectModel& object, double table_height) {
+  GRASPQ_THROW_UNLESS(std::isfinite(table_height), "table height must be finite, got ", table_height);
+  const Eigen::AlignedBox3d& box = object.bounding_box();
+  PlanningScene scene;
+  scene.X_WO = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d c = box.center();
+  scene.X_WO.translation() = Eigen::Vector3d(-c.x(), -c.y(), table_height - box.min().z());
+  scene.obstacles.push_back(Obstacle::Table(table_height));
+  return scene;
+}
+
+void RefinementOptions::Validate() const {
+  GRASPQ_THROW_UNLESS(candidates >= 0, "refinement.candidates must be >= 0, got ", candidates);
+  GRASPQ_THROW_UNLESS(std::isfinite(position_radius) && position_radius > 0,
+                      "refinement.position_radius must be > 0 [m], got ", position_radius);
+  GRASPQ_THROW_UNLESS(std::isfinite(angle_radius) && angle_radius > 0,
+                      "refinement.angle_radius must be > 0 [rad], got ", angle_radius);
+  GRASPQ_THROW_UNLESS(activation_fraction >= 0 && activation_fraction <= 1,
+                      "refinement.activation_fraction must be in [0, 1], got ", activation_fraction);
+  nlopt.Validate();
+}
+
+void PlannerOptions::Validate() const {
+  GRASPQ_THROW_UNLESS(grasps >= 1, "grasps must be >= 1, got ", grasps);
+  GRASPQ_THROW_UNLESS(std::isfinite(time_limit) && time_limit > 0, "time limit must be > 0 [s], got ", time_limit);
+  GRASPQ_THROW_UNLESS(max_samples >= 1, "samples must be >= 1, got ", max_samples);
+  GRASPQ_THROW_UNLESS(threads >= 0, "threads must be >= 0 (0 = all cores), got ", threads);
+  GRASPQ_THROW_UNLESS(std::isfinite(retreat_step) && retreat_step >= 0, "retreat_step must be >= 0 [m], got ",
+                      retreat_step);
+  GRASPQ_THROW_UNLESS(batch_size >= 1, "batch_size must be >= 1, got ", batch_size);
+  GRASPQ_THROW_UNLESS(std::isfinite(distinct_distance) && distinct_distance >= 0,
+                      "distinct_distance must be >= 0 [m], got ", distinct_distance);
+  GRASPQ_THROW_UNLESS(std::isfinite(distinct_angle_scale) && distinct_angle_scale >= 0,
+                      "distinct_angle_scale must be >= 0 [m/rad], got ", distinct_angle_scale);
+  sampler.Validate();
+  preshape.Validate();
+  closing.Validate();
+  scoring.Validate();
+  refinement.Validate();
+  approach.Validate();
+}
+
+const char* PlanStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSuccess: return "success";
+    case PlanStatus::kPartial: return "partial";
+    case PlanStatus::kNoGraspFound: return "no_grasp_found";
+  }
+  return "no_grasp_found";
+}
+
+ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach) {
+  GRASPQ_THROW_UNLESS(hand.approach_H.allFinite() && hand.approach_H.norm() > 0, "hand ", hand.name,
+                      ": approach direction is zero");
+  const Eigen::Vector3d a = hand.approach_H.normalized();
+  Eigen::VectorXd q = hand.open_posture.size() == hand.nq() ? hand.open_posture : Eigen::VectorXd::Zero(hand.nq());
+  q = kinematics::ClampToLimits(hand, q);
+  const kinematics::LinkPoses X = kinematics::ForwardKinematics(hand, Eigen::Isometry3d::Identity(), q);
+  ApproachFrame frame;
+  frame.a_H = a;
+  frame.b_H = AnyOrthogonal(a);
+  const int palm = hand.palm_link >= 0 && hand.palm_link < static_cast<int>(hand.links.size()) ? hand.palm_link : 0;
+  const auto& palm_link = hand.links[static_cast<std::size_t>(palm)];
+  const Eigen::Isometry3d& X_HP = X[static_cast<std::size_t>(palm)];
+  if (!palm_link.collisions.empty()) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    double top = -std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d a_L = X_HP.linear().transpose() * a;
+    for (const auto& s : palm_link.collisions) {
+      centroid += X_HP * s.X_LG.translation();
+      top = std::max(top, ShapeSupport(s, a_L) + X_HP.translation().dot(a));
+    }
+    centroid /= static_cast<double>(palm_link.collisions.size());
+    frame.p_HP = centroid + (top - centroid.dot(a)) * a;
+  } else {
+    frame.p_HP = X_HP.translation();
+  }
+  if (reach != nullptr) {
+    double r = 0;
+    for (std::size_t l = 0; l < hand.links.size(); ++l) {
+      if (static_cast<int>(l) == palm) continue;
+      const Eigen::Vector3d a_L = X[l].linear().transpose() * a;
+      for (const auto& s : hand.links[l].collisions) {
+        r = std::max(r, ShapeSupport(s, a_L) + X[l].translation().dot(a) - frame.p_HP.dot(a));
+      }
+    }
+    *reach = r;
+  }
+  return frame;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+struct PlanningContext::Impl {
+  const kinematics::HandModel* hand = nullptr;
+  const objects::ObjectModel* object = nullptr;
+  PlanningScene scene;
+  PlannerOptions options;
+  std::unique_ptr<CollisionScene> collision;
+  std::unique_ptr<PreshapeModel> preshape;
+  std::unique_ptr<GraspSearchSpace> space;
+  ApproachFrame frame;
+  double reach = 0;
+};
+
+PlanningContext::PlanningContext(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                                 const PlanningScene& scene, const PlannerOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  options.Validate();
+  scene.Validate();
+  impl_->hand = &hand;
+  impl_->object = &object;
+  impl_->scene = scene;
+  impl_->options = options;
+  impl_->collision = std::make_unique<CollisionScene>(hand, object, scene.X_WO, scene.obstacles);
+  impl_->preshape = std::make_unique<PreshapeModel>(hand, options.preshape);
+  impl_->frame = HandApproachFrame(hand, &impl_->reach);
+  SamplerOptions sampler = options.sampler;
+  if (options.auto_standoff) {
+    sampler.standoff_min = 0.0;
+    sampler.standoff_max = std::max(impl_->reach, 1e-3);
+  }
+  impl_->options.sampler = sampler;
+  SearchBounds bounds;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : object.mesh().vertices) box.extend(scene.X_WO * v);
+  const double margin = sampler.standoff_max + impl_->frame.p_HP.norm() + impl_->reach + 0.01;
+  bounds.position = Eigen::AlignedBox3d(box.min().array() - margin, box.max().array() + margin);
+  bounds.activation_lower = impl_->preshape->lower();
+  bounds.activation_upper = impl_->preshape->upper();
+  for (const Obstacle& ob : scene.obstacles) {
+    if (ob.type == Obstacle::Type::kHalfspace) {
+      bounds.palm_exclusions.emplace_back(ob.normal_W.x(), ob.normal_W.y(), ob.normal_W.z(), ob.offset);
+    }
+  }
+  impl_->space = std::make_unique<GraspSearchSpace>(object, scene.X_WO, impl_->frame, bounds, sampler);
+}
+
+PlanningContext::~PlanningContext() = default;
+PlanningContext::PlanningContext(PlanningContext&&) noexcept = default;
+
+GraspSample PlanningContext::Sample(std::uint64_t index) const {
+  return impl_->space->Sample(DeriveSeed(impl_->options.seed, index, kStreamSample));
+}
+const GraspSearchSpace& PlanningContext::space() const { return *impl_->space; }
+const CollisionScene& PlanningContext::collision() const { return *impl_->collision; }
+const PreshapeModel& PlanningContext::preshape() const { return *impl_->preshape; }
+const ApproachFrame& PlanningContext::approach_frame() const { return impl_->frame; }
+double PlanningContext::reach() const { return impl_->reach; }
+
+CandidateEvaluation PlanningContext::Evaluate(const GraspSample& sample, double threshold) const {
+  const Impl& c = *impl_;
+  CandidateEvaluation e;
+  e.sample = sample;
+  const Eigen::VectorXd q_pre = c.preshape->JointValues(sample.activation);
+  if (c.options.retreat_step > 0) {
+    // Move back along the approach axis until the hand is free of the object (obstacles: CloseHand rejects).
+    auto t0 = Clock::now();
+    kinematics::LinkPoses Xh;
+    kinematics::ForwardKinematics(*c.hand, Eigen::Isometry3d::Identity(), q_pre, &Xh);
+    e.times.kinematics += Since(t0);
+    t0 = Clock::now();
+    const Eigen::Vector3d a_W = sample.X_WH.linear() * c.frame.a_H;
+    auto hits = [&](const Eigen::Isometry3d& X_WH) {
+      for (int l = 0; l < static_cast<int>(Xh.size()); ++l) {
+        if (c.collision->HasGeometry(l) && c.collision->CollidesWithObject(l, X_WH * Xh[static_cast<std::size_t>(l)])) {
+          return true;
+        }
+      }
+      return false;
+    };
+    if (hits(sample.X_WH)) {
+      bool free = false;
+      for (double t = c.options.retreat_step; t <= c.reach + 1e-12; t += c.options.retreat_step) {
+        Eigen::Isometry3d X = sample.X_WH;
+        X.translation() -= t * a_W;
+        if (!hits(X)) {
+          e.sample.X_WH = X;
+          e.retreat = t;
+          free = true;
+          break;
+        }
+      }
+      if (!free) {
+        e.times.closing += Since(t0);
+        e.closing.status = ClosingStatus::kPreshapeHitsObject;
+        e.closing.q_preshape = q_pre;
+        e.closing.q = q_pre;
+        e.closing.X_WH = sample.X_WH;
+        e.rejection = ClosingStatusName(e.closing.status);
+        return e;
+      }
+    }
+    e.times.closing += Since(t0);
+  }
+  e.closing = CloseHand(*c.hand, *c.object, *c.collision, e.sample.X_WH, q_pre, c.options.closing);
+  e.times.closing += e.closing.stats.collision_seconds;
+  e.times.kinematics += e.closing.stats.kinematics_seconds;
+  if (e.closing.status == ClosingStatus::kPreshapeHitsObject ||
+      e.closing.status == ClosingStatus::kPreshapeHitsObstacle) {
+    e.rejection = ClosingStatusName(e.closing.status);
+    return e;
+  }
+  if (e.closing.contacts.empty()) {
+    e.rejection = "no_contact";
+    return e;
+  }
+  auto t0 = Clock::now();
+  e.model = BuildGraspModel(*c.hand, *c.object, c.scene.X_WO, e.closing.X_WH, e.closing.q, e.closing.contacts,
+                            *c.preshape, c.options.scoring);
+  e.times.kinematics += Since(t0);
+  t0 = Clock::now();
+  e.value = EvaluateObjective(*e.model, c.options.objective, c.options.scoring, threshold);
+  e.times.quality += Since(t0);
+  e.rejection = e.value.rejection;
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+namespace {
+
+struct Entry {
+  std::uint64_t index = 0;
+  GraspSample sample;
+  CandidateEvaluation eval;
+  double score = 0;
+  bool refined = false;
+};
+
+/// Ranks entries (score desc, index asc) and returns the distinct top-k positions.
+std::vector<std::size_t> DistinctTop(const std::vector<Entry>& pool, std::size_t k, const PlannerOptions& o) {
+  std::vector<double> scores;
+  scores.reserve(pool.size());
+  for (const auto& e : pool) scores.push_back(e.score);
+  // Ties by candidate index, not pool position: pool order is deterministic but keep it explicit.
+  std::vector<std::size_t> order(pool.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (pool[a].score != pool[b].score) return pool[a].score > pool[b].score;
+    return pool[a].index < pool[b].index;
+  });
+  std::vector<double> sorted_scores;
+  for (std::size_t i : order) sorted_scores.push_back(scores[i]);
+  const auto kept = SelectDistinctTopK(
+      sorted_scores,
+      [&](std::size_t a, std::size_t b) {
+        return PoseDistance(pool[order[a]].sample.X_WH, pool[order[b]].sample.X_WH, o.distinct_angle_scale);
+      },
+      k, o.distinct_distance);
+  std::vector<std::size_t> out;
+  for (std::size_t i : kept) out.push_back(order[i]);
+  return out;
+}
+
+GraspSample Perturb(const GraspSample& s, const Eigen::VectorXd& x) {
+  GraspSample p = s;
+  p.X_WH.translation() += x.head<3>();
+  const Eigen::Vector3d w = x.segment<3>(3);
+  const double angle = w.norm();
+  if (angle > 0) p.X_WH.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * s.X_WH.linear();
+  p.activation = s.activation + x.tail(s.activation.size());
+  return p;
+}
+
+}  // namespace
+
+PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                      const PlanningScene& scene, const PlannerOptions& options, const ProgressCallback& progress) {
+  const auto t_start = Clock::now();
+  PlanningContext ctx(hand, object, scene, options);
+  const PlannerOptions& o = ctx.impl_->options;  // with the resolved stand-off
+  const int threads = ResolveThreads(o.threads);
+  const std::size_t K = static_cast<std::size_t>(o.grasps);
+  PlanResult result;
+  PlanSummary& sum = result.summary;
+  sum.seed = o.seed;
+  sum.threads = threads;
+  sum.reach = ctx.reach();
+  result.approach_frame = ctx.approach_frame();
+  result.preshape_kind = ctx.preshape().kind_name();
+  result.preshape_basis = ctx.preshape().basis();
+  result.activation_labels = ctx.preshape().labels();
+  sum.versions = {{"graspq", kVersion}};
+  for (const auto& m : {quality::BackendVersions(), kinematics::BackendVersions(), objects::BackendVersions(),
+                        BackendVersions()}) {
+    sum.versions.insert(m.begin(), m.end());
+  }
+
+  // ---- Sampling in batches ----
+  const double refine_share = o.refinement.enabled ? 0.2 : 0.0;
+  const double sampling_deadline = o.time_limit * (1 - refine_share);
+  const std::size_t pool_cap = std::max<std::size_t>(256, 16 * K);
+  std::vector<Entry> pool;
+  const auto t_sampling = Clock::now();
+  const std::uint64_t total = static_cast<std::uint64_t>(o.max_samples);
+  const std::uint64_t batch = static_cast<std::uint64_t>(o.batch_size);
+  double best = 0;
+  sum.stop_reason = "sample_budget";
+  for (std::uint64_t start = 0; start < total; start += batch) {
+    const std::size_t count = static_cast<std::size_t>(std::min(batch, total - start));
+    // Threshold of this batch: the K-th best distinct score so far (frozen for the whole batch).
+    double threshold = 0;
+    if (!pool.empty()) {
+      const auto top = DistinctTop(pool, K, o);
+      if (top.size() == K) threshold = pool[top.back()].score;
+    }
+    std::vector<Entry> results(count);
+    ParallelFor(count, threads, [&](std::size_t i, int) {
+      Entry& e = results[i];
+      e.index = start + i;
+      e.eval = ctx.Evaluate(ctx.Sample(e.index), threshold);
+      e.sample = e.eval.sample;
+      e.score = e.eval.rejection.empty() ? e.eval.value.score : 0.0;
+    });
+    for (Entry& e : results) {
+      ++sum.samples;
+      if (e.sample.approach) ++sum.approach_samples;
+      sum.times += e.eval.times;
+      sum.collision_checks += static_cast<std::uint64_t>(e.eval.closing.stats.collision_checks);
+      if (!e.eval.rejection.empty()) {
+        ++sum.rejections[e.eval.rejection];
+        continue;
+      }
+      ++sum.accepted;
+      best = std::max(best, e.score);
+      pool.push_back(std::move(e));
+    }
+    ++sum.batches;
+    if (pool.size() > pool_cap) {
+      // Keep the distinct top-K wherever they rank, then the best of the rest (score desc, index asc).
+      const auto keep_top = DistinctTop(pool, K, o);
+      std::vector<bool> keep(pool.size(), false);
+      for (std::size_t i : keep_top) keep[i] = true;
+      std::vector<std::size_t> order(pool.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        if (pool[a].score != pool[b].score) return pool[a].score > pool[b].score;
+        return pool[a].index < pool[b].index;
+      });
+      std::size_t room = pool_cap - keep_top.size();
+      for (std::size_t i : order) {
+        if (room == 0) break;
+        if (!keep[i]) {
+          keep[i] = true;
+          --room;
+        }
+      }
+      std::vector<Entry> kept;
+      kept.reserve(pool_cap);
+      for (std::size_t i : order) {
+        if (keep[i]) kept.push_back(std::move(pool[i]));
+      }
+      pool = std::move(kept);
+    }
+    const double elapsed = Since(t_sampling);
+    if (progress) {
+      PlanProgress p;
+      p.samples = sum.samples;
+      p.accepted = sum.accepted;
+      p.best_score = best;
+      p.phase = "sampling";
+      p.fraction = std::min(1.0, std::max(static_cast<double>(sum.samples) / static_cast<double>(total),
+                                          elapsed / sampling_deadline));
+      progress(p);
+    }
+    if (start + count < total && elapsed >= sampling_deadline) {
+      sum.stop_reason = "time_limit";
+      break;
+    }
+  }
+  sum.sampling_seconds = Since(t_sampling);
+  sum.evaluations_per_second =
+      sum.sampling_seconds > 0 ? static_cast<double>(sum.samples) / sum.sampling_seconds : 0.0;
+
+  // ---- Refinement of the best distinct candidates ----
+  const auto t_refine = Clock::now();
+  if (o.refinement.enabled && !pool.empty()) {
+    const std::size_t R = o.refinement.candidates > 0 ? static_cast<std::size_t>(o.refinement.candidates) : 2 * K;
+    const auto chosen = DistinctTop(pool, R, o);
+    const int nz = ctx.preshape().dimension();
+    const Eigen::VectorXd z_lo = ctx.preshape().lower(), z_hi = ctx.preshape().upper();
+    std::vector<std::optional<Entry>> refined(chosen.size());
+    std::vector<RefineResult> runs(chosen.size());
+    std::vector<PhaseTimes> refine_times(chosen.size());
+    ParallelFor(chosen.size(), threads, [&](std::size_t i, int) {
+      const Entry& base = pool[chosen[i]];
+      const int n = 6 + nz;
+      Eigen::VectorXd lower(n), upper(n), step(n);
+      for (int k = 0; k < 3; ++k) {
+        lower[k] = -o.refinement.position_radius;
+        upper[k] = o.refinement.position_radius;
+        lower[3 + k] = -o.refinement.angle_radius;
+        upper[3 + k] = o.refinement.angle_radius;
+      }
+      for (int k = 0; k < nz; ++k) {
+        const double half = o.refinement.activation_fraction * (z_hi[k] - z_lo[k]);
+        lower[6 + k] = std::max(-half, z_lo[k] - base.sample.activation[k]);
+        upper[6 + k] = std::min(half, z_hi[k] - base.sample.activation[k]);
+        if (lower[6 + k] > 0) lower[6 + k] = 0;
+        if (upper[6 + k] < 0) upper[6 + k] = 0;
+      }
+      for (int k = 0; k < n; ++k) step[k] = std::max(1e-6, (upper[k] - lower[k]) / 4);
+      PhaseTimes& times = refine_times[i];
+      Entry best_entry;
+      double best_score = base.score;
+      auto f = [&](const Eigen::VectorXd& x) {
+        CandidateEvaluation e = ctx.Evaluate(Perturb(base.sample, x), 0.0);
+        const GraspSample s = e.sample;
+        times += e.times;
+        const double v = e.rejection.empty() ? e.value.score : 0.0;
+        if (v > best_score) {
+          best_score = v;
+          best_entry.index = base.index;
+          best_entry.sample = s;
+          best_entry.eval = std::move(e);
+          best_entry.score = v;
+          best_entry.refined = true;
+        }
+        return v;
+      };
+      runs[i] = MaximizeInBox(f, Eigen::VectorXd::Zero(n), lower, upper, step, o.refinement.nlopt);
+      if (best_entry.refined) refined[i] = std::move(best_entry);
+    });
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      ++sum.refined;
+      sum.refine_evaluations += static_cast<std::uint64_t>(runs[i].evaluations);
+      sum.times += refine_times[i];
+      if (refined[i]) {
+        ++sum.refine_improved;
+        pool[chosen[i]] = std::move(*refined[i]);
+      }
+    }
+  }
+  sum.refine_seconds = Since(t_refine);
+
+  // ---- Final selection, measures, approach ----
+  const auto top = DistinctTop(pool, K, o);
+  result.grasps.resize(top.size());
+  const bool robust = NeedsRobustness(o.objective);
+  const auto t_measures = Clock::now();
+  ParallelFor(top.size(), threads, [&](std::size_t i, int) {
+    Entry& e = pool[top[i]];
+    PlannedGrasp& g = result.grasps[i];
+    g.rank = static_cast<int>(i) + 1;
+    g.candidate = e.index;
+    g.refined = e.refined;
+    g.sample = e.sample;
+    g.X_WH = e.eval.closing.X_WH;
+    g.q_preshape = e.eval.closing.q_preshape;
+    g.q = e.eval.closing.q;
+    g.contacts = e.eval.closing.contacts;
+    g.model = *e.eval.model;
+    g.score = e.score;
+    const auto t0 = Clock::now();
+    g.measures = ComputeMeasures(g.model, o.scoring, robust);
+    g.times.quality = Since(t0);
+    g.force_closure = g.measures.q_u.status == quality::EpsilonStatus::kForceClosure;
+  });
+  sum.measures_seconds = Since(t_measures);
+  const auto t_approach = Clock::now();
+  if (o.approach.enabled) {
+    ParallelFor(result.grasps.size(), threads, [&](std::size_t i, int) {
+      PlannedGrasp& g = result.grasps[i];
+      g.approach = CheckApproach(hand, ctx.collision(), g.sample.X_WH, g.q_preshape, ctx.approach_frame().a_H,
+                                 DeriveSeed(o.seed, g.candidate, kStreamApproach), o.approach);
+    });
+  }
+  sum.approach_seconds = Since(t_approach);
+  if (result.grasps.empty()) {
+    result.status = PlanStatus::kNoGraspFound;
+  } else {
+    result.status = result.grasps.size() == K ? PlanStatus::kSuccess : PlanStatus::kPartial;
+  }
+  sum.total_seconds = Since(t_start);
+  return result;
+}
+
+}  // namespace graspq::planner

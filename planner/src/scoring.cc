@@ -1,0 +1,272 @@
+#include "graspq/planner/scoring.h"
+
+#include <cmath>
+#include <limits>
+
+#include "graspq/common/error.h"
+#include "graspq/kinematics/actuation.h"
+#include "graspq/kinematics/forward_kinematics.h"
+#include "graspq/kinematics/jacobian.h"
+#include "graspq/quality/support.h"
+#include "graspq/quality/wrench_space.h"
+
+namespace graspq::planner {
+
+const char* ObjectiveName(Objective objective) {
+  switch (objective) {
+    case Objective::kQU: return "qu";
+    case Objective::kQF: return "qf";
+    case Objective::kQS: return "qs";
+    case Objective::kPCR: return "pcr";
+    case Objective::kPGR: return "pgr";
+    case Objective::kForceClosureThenPGR: return "fc_pgr";
+  }
+  return "qu";
+}
+
+Objective ParseObjective(const std::string& name) {
+  for (Objective o : {Objective::kQU, Objective::kQF, Objective::kQS, Objective::kPCR, Objective::kPGR,
+                      Objective::kForceClosureThenPGR}) {
+    if (name == ObjectiveName(o)) return o;
+  }
+  throw InputError("unknown objective '" + name + "' (expected qu, qf, qs, pcr, pgr or fc_pgr)");
+}
+
+bool NeedsRobustness(Objective objective) {
+  return objective == Objective::kPCR || objective == Objective::kPGR ||
+         objective == Objective::kForceClosureThenPGR;
+}
+
+void ScoringOptions::Validate() const {
+  GRASPQ_THROW_UNLESS(std::isfinite(friction) && friction >= 0, "scoring.friction must be >= 0, got ", friction);
+  GRASPQ_THROW_UNLESS(std::isfinite(torsional_friction) && torsional_friction >= 0,
+                      "scoring.torsional_friction must be >= 0 [m], got ", torsional_friction);
+  GRASPQ_THROW_UNLESS(std::isfinite(default_max_force) && default_max_force > 0,
+                      "scoring.default_max_force must be > 0 [N], got ", default_max_force);
+  GRASPQ_THROW_UNLESS(std::isfinite(palm_max_force) && palm_max_force > 0,
+                      "scoring.palm_max_force must be > 0 [N], got ", palm_max_force);
+  GRASPQ_THROW_UNLESS(std::isfinite(min_force) && min_force >= 0, "scoring.min_force must be >= 0 [N], got ",
+                      min_force);
+  GRASPQ_THROW_UNLESS(pgr_max_evaluations >= 0, "scoring.pgr_max_evaluations must be >= 0, got ",
+                      pgr_max_evaluations);
+  cone.Validate();
+  epsilon.Validate();
+  pcr.Validate();
+}
+
+GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                           const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_WH,
+                           const Eigen::VectorXd& q, const std::vector<HandContact>& contacts,
+                           const PreshapeModel& preshape, const ScoringOptions& options) {
+  GRASPQ_THROW_UNLESS(!contacts.empty(), "grasp model: no contacts");
+  kinematics::CheckJointVector(hand, q, "grasp joint values");
+  const int nc = static_cast<int>(contacts.size());
+  const int nq = hand.nq();
+  GraspModel m;
+  const kinematics::LinkPoses X = kinematics::ForwardKinematics(hand, X_WH, q);
+
+  // Jacobians and the links no joint moves.
+  std::vector<Eigen::MatrixXd> jacobians;
+  m.hand_jacobian.resize(3 * nc, nq);
+  std::vector<bool> fixed_link(static_cast<std::size_t>(nc), false);
+  for (int j = 0; j < nc; ++j) {
+    const HandContact& hc = contacts[static_cast<std::size_t>(j)];
+    Eigen::Matrix3Xd Jj = kinematics::PointJacobian(hand, X, hc.link, hc.p_W);
+    jacobians.emplace_back(Jj);
+    m.hand_jacobian.middleRows(3 * j, 3) = Jj;
+    const std::vector<bool> moving = kinematics::CoordinatesMovingLink(hand, hc.link);
+    bool any = false;
+    for (bool b : moving) any = any || b;
+    fixed_link[static_cast<std::size_t>(j)] = !any;
+    m.contact_links.push_back(hc.link);
+  }
+
+  // Contacts.
+  auto& cs = m.grasp.contacts;
+  for (int j = 0; j < nc; ++j) {
+    const HandContact& hc = contacts[static_cast<std::size_t>(j)];
+    quality::Contact c;
+    c.p_WC = hc.p_W;
+    c.n_WC = hc.n_W;
+    c.friction = options.friction;
+    c.model = options.contact_model;
+    c.torsional_friction = options.contact_model == quality::ContactModel::kSoftFinger ? options.torsional_friction : 0.0;
+    c.finger = hand.FingerName(hc.link);
+    c.link = hand.links[static_cast<std::size_t>(hc.link)].name;
+    c.max_force = 1.0;
+    cs.push_back(c);
+  }
+
+  // Realizable force bounds from the joint torque limits (non-positive URDF efforts count as absent).
+  Eigen::VectorXd limits = kinematics::EffortLimits(hand);
+  for (int k = 0; k < limits.size(); ++k) {
+    if (!(limits[k] > 0)) limits[k] = std::numeric_limits<double>::infinity();
+  }
+  m.joint_torque_limits = limits;
+  m.realizable = quality::ComputeRealizableForces(cs, jacobians, limits);
+  for (int j = 0; j < nc; ++j) {
+    const double s = m.realizable.max_normal_force[j];
+    if (fixed_link[static_cast<std::size_t>(j)]) {
+      cs[static_cast<std::size_t>(j)].max_force = options.palm_max_force;
+    } else if (std::isfinite(s) && s > 0) {
+      cs[static_cast<std::size_t>(j)].max_force = s;
+    } else {
+      cs[static_cast<std::size_t>(j)].max_force = options.default_max_force;
+    }
+  }
+
+  // Actuation matrix, plus a wrist row for contacts no actuator reaches.
+  Eigen::MatrixXd A = kinematics::ActuationMatrix(hand, m.contact_links);
+  for (const auto& a : hand.actuators) m.actuator_labels.push_back(a.name);
+  std::vector<int> unreached;
+  for (int j = 0; j < nc; ++j) {
+    if (A.rows() == 0 || A.col(j).maxCoeff() <= 0) unreached.push_back(j);
+  }
+  if (!unreached.empty()) {
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(A.rows() + 1, nc);
+    if (A.rows() > 0) B.topRows(A.rows()) = A;
+    for (int j : unreached) B(A.rows(), j) = 1.0;
+    A = B;
+    m.actuator_labels.push_back("wrist");
+  }
+  for (int j = 0; j < nc; ++j) {
+    std::string label;
+    for (int a = 0; a < A.rows(); ++a) {
+      if (A(a, j) > 0) label += (label.empty() ? "" : "+") + m.actuator_labels[static_cast<std::size_t>(a)];
+    }
+    m.contact_actuators.push_back(label);
+  }
+  m.grasp.actuation = A;
+
+  // Conventions.
+  const Eigen::Vector3d p_WCm = X_WO * object.mass_properties().p_OCm;
+  quality::ObjectSummary summary;
+  summary.p_WCm = p_WCm;
+  summary.surface_radius = object.torque_radius();
+  m.grasp.object = summary;
+  m.grasp.reference_point = p_WCm;
+  m.grasp.torque_radius = object.torque_radius();
+  m.grasp.force_bound = options.force_bound;
+  m.grasp.cone = options.cone;
+
+  // Robustness model.
+  quality::RobustnessModel& r = m.robustness;
+  r.contacts = cs;
+  r.reference_point = p_WCm;
+  r.torque_scale = object.torque_radius();
+  r.hand_jacobian = m.hand_jacobian;
+  if (hand.joint_stiffness.size() == nq && (hand.joint_stiffness.array() > 0).all()) {
+    r.joint_stiffness = hand.joint_stiffness.asDiagonal();
+  } else {
+    r.joint_stiffness = Eigen::MatrixXd::Identity(nq, nq);
+  }
+  r.contact_stiffness = options.contact_stiffness;
+  r.synergies = preshape.kind() == PreshapeKind::kSynergy ? preshape.matrix()
+                                                          : kinematics::ActuationSynergyMatrix(hand);
+  r.activated_synergies = -1;
+  r.min_force = options.min_force;
+  return m;
+}
+
+namespace {
+
+quality::WrenchSpace SpaceOf(Objective objective) {
+  switch (objective) {
+    case Objective::kQF: return quality::WrenchSpace::kF;
+    case Objective::kQS: return quality::WrenchSpace::kS;
+    default: return quality::WrenchSpace::kU;
+  }
+}
+
+/// Certified upper bound of Q: min over ±e_i of h(u). Also the rank.
+double CheapUpperBound(const quality::WrenchSpaceModel& ws, int* queries) {
+  double ub = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 6; ++i) {
+    for (double s : {1.0, -1.0}) {
+      quality::Vector6d u = quality::Vector6d::Zero();
+      u[i] = s;
+      ub = std::min(ub, quality::EvaluateSupport(ws, u));
+      ++*queries;
+    }
+  }
+  return std::max(0.0, ub);
+}
+
+quality::PgrOptions PgrOptionsFor(const ScoringOptions& options) {
+  quality::PgrOptions p;
+  p.pcr = options.pcr;
+  p.max_evaluations = options.pgr_max_evaluations;
+  p.threads = 1;
+  return p;
+}
+
+}  // namespace
+
+ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, const ScoringOptions& options,
+                                 double threshold) {
+  ObjectiveValue v;
+  const quality::WrenchSpace space = SpaceOf(objective);
+  const quality::WrenchSpaceModel ws = quality::BuildWrenchSpace(model.grasp, space);
+  const quality::WrenchSpaceRank rank = quality::ComputeWrenchSpaceRank(ws);
+  if (rank.rank < 6) {
+    v.rejection = kRejectDegenerate;
+    return v;
+  }
+  if (objective == Objective::kPCR || objective == Objective::kPGR) {
+    if (objective == Objective::kPCR) {
+      v.pcr = quality::ComputePcr(model.robustness, options.pcr);
+      v.score = v.pcr->value;
+    } else {
+      v.pgr = quality::ComputePgr(model.robustness, PgrOptionsFor(options));
+      v.score = v.pgr->value;
+    }
+    if (!(v.score > 0)) {
+      v.score = 0;
+      v.rejection = kRejectZeroRobustness;
+    }
+    return v;
+  }
+  v.upper_bound = CheapUpperBound(ws, &v.support_queries);
+  if (!(v.upper_bound > 0)) {
+    v.rejection = kRejectNotForceClosure;
+    return v;
+  }
+  // For fc_pgr the threshold applies to PGR, not to Q: no bound rejection in the force-closure stage.
+  if (objective != Objective::kForceClosureThenPGR && v.upper_bound <= threshold) {
+    v.rejection = kRejectBound;
+    return v;
+  }
+  v.epsilon = quality::ComputeEpsilon(ws, options.epsilon);
+  v.support_queries += v.epsilon->support_queries;
+  v.force_closure = v.epsilon->status == quality::EpsilonStatus::kForceClosure;
+  if (!v.force_closure) {
+    v.rejection = v.epsilon->status == quality::EpsilonStatus::kDegenerate ? kRejectDegenerate
+                                                                          : kRejectNotForceClosure;
+    return v;
+  }
+  if (objective == Objective::kForceClosureThenPGR) {
+    v.pgr = quality::ComputePgr(model.robustness, PgrOptionsFor(options));
+    v.score = v.pgr->value;
+    if (!(v.score > 0)) {
+      v.score = 0;
+      v.rejection = kRejectZeroRobustness;
+    }
+    return v;
+  }
+  v.score = v.epsilon->value;
+  return v;
+}
+
+GraspMeasures ComputeMeasures(const GraspModel& model, const ScoringOptions& options, bool robustness) {
+  GraspMeasures m;
+  m.q_s = quality::ComputeEpsilon(model.grasp, quality::WrenchSpace::kS, options.epsilon);
+  m.q_f = quality::ComputeEpsilon(model.grasp, quality::WrenchSpace::kF, options.epsilon);
+  m.q_u = quality::ComputeEpsilon(model.grasp, quality::WrenchSpace::kU, options.epsilon);
+  if (robustness) {
+    m.pcr = quality::ComputePcr(model.robustness, options.pcr);
+    m.pgr = quality::ComputePgr(model.robustness, PgrOptionsFor(options));
+  }
+  return m;
+}
+
+}  // namespace graspq::planner
