@@ -4,6 +4,7 @@ add_library(graspq_app STATIC
   io/output.cc
   commands/format.cc
   commands/score.cc
+  commands/hand.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)

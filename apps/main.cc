@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
 
   graspq::app::CommandAction selected;
   graspq::app::RegisterScoreCommand(app, &selected);
+  graspq::app::RegisterHandCommand(app, &selected);
   // @register-more
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -10,3 +10,4 @@ function(graspq_add_bench name)
 endfunction()
 
 graspq_add_bench(bench_quality SOURCES quality_bench.cc LIBS graspq::quality)
+graspq_add_bench(bench_kinematics SOURCES kinematics_bench.cc LIBS graspq::kinematics)

@@ -4,3 +4,10 @@ graspq_add_test(apps_tests
     cli_test.cc
   LIBS graspq_app)
 add_dependencies(apps_tests graspq_cli)
+
+# `graspq hand ...` (kinematics issue): its own target so it builds without the other commands' tests.
+graspq_add_test(hand_cli_tests
+  SOURCES
+    hand_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(hand_cli_tests graspq_cli)
