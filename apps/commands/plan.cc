@@ -1,0 +1,480 @@
+// `graspq plan --hand H --object O ...`: the planner (graspq::planner::PlanGrasps) from the command line.
+// Builds the whole JSON document (or table) before printing; progress bar on stderr when it is a TTY.
+#include <sys/stat.h>
+
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands/command.h"
+#include "graspq/common/error.h"
+#include "graspq/common/version.h"
+#include "graspq/kinematics/urdf_loader.h"
+#include "graspq/objects/object_model.h"
+#include "graspq/objects/primitives.h"
+#include "graspq/planner/planner.h"
+#include "io/output.h"
+
+namespace graspq::app {
+namespace {
+
+struct PlanArgs {
+  std::string hand;
+  std::string sidecar;
+  std::string object;
+  double object_scale = 1.0;
+  std::string objective = "qu";
+  int grasps = 5;
+  double time = 30.0;
+  int samples = 2000;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string out;
+  OutputFormat format = OutputFormat::kJson;
+  double friction = 0.5;
+  double table_height = 0.0;
+  bool no_table = false;
+  bool no_refine = false;
+  bool no_approach = false;
+  std::string preshape = "auto";
+  int synergies = 2;
+  bool quiet = false;
+};
+
+bool FileExists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::vector<double> ParseNumbers(const std::string& text, const std::string& what) {
+  std::vector<double> v;
+  std::string token;
+  std::istringstream in(text);
+  while (std::getline(in, token, 'x')) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    GRASPQ_THROW_UNLESS(used == token.size() && !token.empty() && std::isfinite(x) && x > 0, "--object ", what,
+                        ": '", token, "' is not a positive number (sizes in metres, separated by 'x')");
+    v.push_back(x);
+  }
+  return v;
+}
+
+
+// ---- JSON ----
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Vec(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v[i]));
+  return a;
+}
+nlohmann::json Vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json Rows(const Eigen::MatrixXd& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(Vec(m.row(r).transpose()));
+  return a;
+}
+nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {{"position", Vec3(X.translation())},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+          {"matrix", Rows(X.matrix())}};
+}
+
+const char* ContactModelName(quality::ContactModel m) {
+  return m == quality::ContactModel::kSoftFinger ? "soft_finger" : "hard_finger";
+}
+
+/// The contact-set part of a grasp: everything `graspq score` reads (contacts, conventions, actuation) and
+/// the robustness fields (hand Jacobian, stiffness, synergies, PGR budget).
+nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::ScoringOptions& o) {
+  const quality::Grasp& g = m.grasp;
+  nlohmann::json contacts = nlohmann::json::array();
+  for (std::size_t j = 0; j < g.contacts.size(); ++j) {
+    const quality::Contact& c = g.contacts[j];
+    contacts.push_back({{"position", Vec3(c.p_WC)},
+                        {"normal", Vec3(c.n_WC)},
+                        {"friction", c.friction},
+                        {"max_force", c.max_force},
+                        {"model", ContactModelName(c.model)},
+                        {"torsional_friction", c.torsional_friction},
+                        {"finger", c.finger},
+                        {"link", c.link},
+                        {"actuator", m.contact_actuators[j]}});
+  }
+  nlohmann::json j = {
+      {"units", {{"length", "m"}, {"force", "N"}}},
+      {"contacts", contacts},
+      {"reference_point", Vec3(*g.reference_point)},
+      {"torque_radius", *g.torque_radius},
+      {"force_bound", quality::ToString(g.force_bound)},
+      {"cone", {{"model", quality::ToString(g.cone.model)}, {"edges", g.cone.edges}}},
+      {"actuation", Rows(*g.actuation)},
+      {"actuation_rows", m.actuator_labels},
+      {"hand_jacobian", Rows(m.hand_jacobian)},
+      {"synergies", Rows(m.robustness.synergies)},
+      {"joint_stiffness", Vec(m.robustness.joint_stiffness.diagonal())},
+      {"contact_stiffness",
+       {{"tangential", m.robustness.contact_stiffness.tangential}, {"normal", m.robustness.contact_stiffness.normal}}},
+      {"min_force", m.robustness.min_force},
+      {"pcr_method", quality::PcrMethodName(o.pcr.method)},
+      {"pgr_budget", {{"max_evaluations", o.pgr_max_evaluations}}}};
+  return j;
+}
+
+nlohmann::json EpsilonJson(const quality::EpsilonResult& r) {
+  return {{"value", r.value},
+          {"lower", r.lower},
+          {"upper", r.upper},
+          {"status", quality::ToString(r.status)},
+          {"force_closure", r.status == quality::EpsilonStatus::kForceClosure},
+          {"space", quality::ToString(r.space)},
+          {"units", "N (moments divided by the torque radius)"},
+          {"support_queries", r.support_queries}};
+}
+
+nlohmann::json MeasuresJson(const planner::GraspMeasures& m) {
+  nlohmann::json j = {{"Q_S", EpsilonJson(m.q_s)}, {"Q_F", EpsilonJson(m.q_f)}, {"Q_U", EpsilonJson(m.q_u)}};
+  if (m.pcr) {
+    j["PCR"] = {{"value", m.pcr->value},
+                {"status", quality::PcrStatusName(m.pcr->status)},
+                {"method", quality::PcrMethodName(m.pcr->method)},
+                {"min_margin_N", m.pcr->min_margin}};
+  }
+  if (m.pgr) {
+    j["PGR"] = {{"value", m.pgr->value},
+                {"status", quality::PgrStatusName(m.pgr->status)},
+                {"evaluated", m.pgr->evaluated},
+                {"total", m.pgr->total},
+                {"upper_bound", Num(m.pgr->upper_bound)}};
+  }
+  return j;
+}
+
+struct PlanJsonInput {
+  const kinematics::HandModel& hand;
+  const objects::ObjectModel& object;
+  const planner::PlanningScene& scene;
+  const planner::PlannerOptions& options;
+  const planner::PlanResult& result;
+  std::string hand_arg, object_arg;
+};
+
+nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g) {
+  const auto& hand = in.hand;
+  nlohmann::json joints = nlohmann::json::object();
+  for (int k = 0; k < hand.nq(); ++k) joints[hand.QName(k)] = g.q[k];
+  nlohmann::json hc = nlohmann::json::array();
+  for (std::size_t j = 0; j < g.contacts.size(); ++j) {
+    const auto& c = g.contacts[j];
+    hc.push_back({{"point", Vec3(c.p_W)},
+                  {"normal", Vec3(c.n_W)},
+                  {"link", hand.links[static_cast<std::size_t>(c.link)].name},
+                  {"finger", hand.FingerName(c.link)},
+                  {"actuator", g.model.contact_actuators[j]},
+                  {"max_force", g.model.grasp.contacts[j].max_force},
+                  {"gap", c.gap},
+                  {"object_face", c.face}});
+  }
+  nlohmann::json path = nlohmann::json::array();
+  for (const auto& X : g.approach.path) {
+    const Eigen::Quaterniond q(X.linear());
+    path.push_back({X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()});
+  }
+  nlohmann::json j = ScoreableGraspJson(g.model, in.options.scoring);
+  j["rank"] = g.rank;
+  j["objective"] = planner::ObjectiveName(in.options.objective);
+  j["score"] = g.score;
+  j["force_closure"] = g.force_closure;
+  j["refined"] = g.refined;
+  j["candidate"] = g.candidate;
+  j["wrist_pose"] = PoseJson(g.X_WH);
+  j["pregrasp_pose"] = PoseJson(g.sample.X_WH);
+  j["joint_values"] = joints;
+  j["q"] = Vec(g.q);
+  j["q_preshape"] = Vec(g.q_preshape);
+  j["activation"] = Vec(g.sample.activation);
+  j["hand_contacts"] = hc;
+  j["measures"] = MeasuresJson(g.measures);
+  j["approach"] = {{"status", planner::ApproachStatusName(g.approach.status)},
+                   {"success", g.approach.success},
+                   {"checked", g.approach.status != planner::ApproachStatus::kNotChecked},
+                   {"start_pose", PoseJson(g.approach.X_WH_start)},
+                   {"path_length", g.approach.path_length},
+                   {"iterations", g.approach.iterations},
+                   {"seconds", g.approach.seconds},
+                   {"path_xyz_wxyz", path}};
+  j["timings_s"] = {{"quality", g.times.quality}};
+  return j;
+}
+
+nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
+  const auto& r = in.result;
+  const auto& s = r.summary;
+  const auto& o = in.options;
+  nlohmann::json grasps = nlohmann::json::array();
+  for (const auto& g : r.grasps) grasps.push_back(GraspJson(in, g));
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const auto& ob : in.scene.obstacles) {
+    if (ob.type == planner::Obstacle::Type::kHalfspace) {
+      obstacles.push_back({{"name", ob.name}, {"type", "halfspace"}, {"normal", Vec3(ob.normal_W)}, {"offset", ob.offset}});
+    } else {
+      obstacles.push_back({{"name", ob.name}, {"type", "box"}, {"size", Vec3(ob.size)}, {"pose", PoseJson(ob.X_WB)}});
+    }
+  }
+  std::size_t fc = 0;
+  for (const auto& g : r.grasps) fc += g.force_closure ? 1 : 0;
+  std::string message;
+  if (r.status == planner::PlanStatus::kNoGraspFound) {
+    message = std::string("no grasp with a positive ") + planner::ObjectiveName(o.objective) +
+              " (no force-closure grasp for Q) in " + std::to_string(s.samples) + " samples; see summary.rejections";
+  } else {
+    message = std::to_string(r.grasps.size()) + " grasp(s) found, " + std::to_string(fc) + " force closure (Q_U > 0)";
+  }
+  nlohmann::json rejections = nlohmann::json::object();
+  for (const auto& [k, v] : s.rejections) rejections[k] = v;
+  const Eigen::Vector3d p_WCm = in.scene.X_WO * in.object.mass_properties().p_OCm;
+  return {
+      {"graspq_version", kVersion},
+      {"command", "plan"},
+      {"status", planner::PlanStatusName(r.status)},
+      {"message", message},
+      {"problem",
+       {{"hand", {{"name", in.hand.name}, {"urdf", in.hand_arg}, {"sidecar", in.hand.sidecar_path}}},
+        {"object",
+         {{"name", in.object.name()},
+          {"argument", in.object_arg},
+          {"triangles", in.object.triangle_count()},
+          {"center_of_mass_W", Vec3(p_WCm)},
+          {"torque_radius", in.object.torque_radius()}}},
+        {"X_WO", PoseJson(in.scene.X_WO)},
+        {"obstacles", obstacles},
+        {"objective", planner::ObjectiveName(o.objective)}}},
+      {"options",
+       {{"grasps", o.grasps},
+        {"time_limit_s", o.time_limit},
+        {"max_samples", o.max_samples},
+        {"seed", o.seed},
+        {"threads", s.threads},
+        {"batch_size", o.batch_size},
+        {"approach_ratio", o.sampler.approach_ratio},
+        {"preshape", {{"kind", r.preshape_kind}, {"basis", r.preshape_basis}, {"labels", r.activation_labels}}},
+        {"closing",
+         {{"step_rad", o.closing.step},
+          {"linear_step_m", o.closing.linear_step},
+          {"contact_tolerance_m", o.closing.contact_tolerance},
+          {"patch_tolerance_m", o.closing.patch_tolerance},
+          {"max_contacts_per_link", o.closing.max_contacts_per_link},
+          {"wrist_compliance", o.closing.wrist_compliance}}},
+        {"refinement",
+         {{"enabled", o.refinement.enabled},
+          {"algorithm", planner::RefineAlgorithmName(o.refinement.nlopt.algorithm)},
+          {"max_evaluations", o.refinement.nlopt.max_evaluations}}},
+        {"distinct_distance_m", o.distinct_distance},
+        {"approach_check", o.approach.enabled}}},
+      {"conventions",
+       {{"units", {{"length", "m"}, {"angle", "rad"}, {"force", "N"}, {"torque", "N*m"}}},
+        {"frames", "world W; the object rests at X_WO; wrist pose = hand root frame H in W"},
+        {"reference_point", "object centre of mass (world), given explicitly per grasp"},
+        {"torque_radius", "object torque radius (largest distance centre of mass - surface), per grasp"},
+        {"friction", o.scoring.friction},
+        {"contact_model", ContactModelName(o.scoring.contact_model)},
+        {"force_bound", quality::ToString(o.scoring.force_bound)},
+        {"cone", {{"model", quality::ToString(o.scoring.cone.model)}, {"edges", o.scoring.cone.edges}}},
+        {"max_force", "realizable normal force from the joint torque limits (per finger)"},
+        {"default_max_force_N", o.scoring.default_max_force},
+        {"palm_max_force_N", o.scoring.palm_max_force},
+        {"normal", "inward (into the object)"}}},
+      {"grasps", grasps},
+      {"summary",
+       {{"samples", s.samples},
+        {"approach_samples", s.approach_samples},
+        {"accepted", s.accepted},
+        {"rejections", rejections},
+        {"batches", s.batches},
+        {"stop_reason", s.stop_reason},
+        {"refined", s.refined},
+        {"refine_improved", s.refine_improved},
+        {"refine_evaluations", s.refine_evaluations},
+        {"evaluations_per_second", s.evaluations_per_second},
+        {"collision_checks", s.collision_checks},
+        {"seed", s.seed},
+        {"threads", s.threads},
+        {"hand_reach_m", s.reach},
+        {"timings_s",
+         {{"total", s.total_seconds},
+          {"sampling", s.sampling_seconds},
+          {"refinement", s.refine_seconds},
+          {"measures", s.measures_seconds},
+          {"approach", s.approach_seconds},
+          {"closing_thread_sum", s.times.closing},
+          {"kinematics_thread_sum", s.times.kinematics},
+          {"quality_thread_sum", s.times.quality}}},
+        {"versions", s.versions}}}};
+}
+
+std::string PlanResultTable(const nlohmann::json& doc) {
+  std::ostringstream t;
+  t << std::fixed;
+  const auto& sum = doc["summary"];
+  t << "graspq plan: " << doc["problem"]["hand"]["name"].get<std::string>() << " on "
+    << doc["problem"]["object"]["name"].get<std::string>() << ", objective "
+    << doc["problem"]["objective"].get<std::string>() << "\n";
+  t << "status: " << doc["status"].get<std::string>() << " - " << doc["message"].get<std::string>() << "\n";
+  t << "samples " << sum["samples"].get<std::uint64_t>() << " (" << std::setprecision(0)
+    << sum["evaluations_per_second"].get<double>() << "/s), accepted " << sum["accepted"].get<std::uint64_t>()
+    << ", stopped by " << sum["stop_reason"].get<std::string>() << ", seed " << sum["seed"].get<std::uint64_t>()
+    << ", " << sum["threads"].get<int>() << " thread(s), " << std::setprecision(2)
+    << sum["timings_s"]["total"].get<double>() << " s\n";
+  t << "rejections:";
+  for (const auto& [k, v] : sum["rejections"].items()) t << " " << k << "=" << v.get<std::uint64_t>();
+  t << "\n\n";
+  t << " rank     score      Q_S      Q_F      Q_U    FC  contacts  approach            wrist position [m]\n";
+  for (const auto& g : doc["grasps"]) {
+    const auto& m = g["measures"];
+    const auto& p = g["wrist_pose"]["position"];
+    t << std::setw(5) << g["rank"].get<int>() << std::setprecision(4) << std::setw(10) << g["score"].get<double>()
+      << std::setw(9) << m["Q_S"]["value"].get<double>() << std::setw(9) << m["Q_F"]["value"].get<double>()
+      << std::setw(9) << m["Q_U"]["value"].get<double>() << std::setw(6)
+      << (g["force_closure"].get<bool>() ? "yes" : "no") << std::setw(10) << g["contacts"].size() << "  "
+      << std::left << std::setw(18) << g["approach"]["status"].get<std::string>() << std::right
+      << std::setprecision(3) << "  (" << p[0].get<double>() << ", " << p[1].get<double>() << ", "
+      << p[2].get<double>() << ")\n";
+    if (m.contains("PGR")) t << "        PCR " << m["PCR"]["value"].get<double>() << "  PGR " << m["PGR"]["value"].get<double>() << "\n";
+  }
+  if (doc["grasps"].empty()) t << "  (none)\n";
+  t << "\nQ in N (moments divided by the torque radius); contacts on the object surface, inward normals.\n";
+  return t.str();
+}
+
+}  // namespace
+
+namespace {
+objects::ObjectModel LoadPlanObject(const std::string& spec, double scale) {
+  // Generated objects: sphere:R, box:XxYxZ, cylinder:RxH, capsule:RxL, mug, bottle, banana (metres).
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  const std::string params = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (!FileExists(spec)) {
+    if (kind == "sphere" || kind == "box" || kind == "cylinder" || kind == "capsule") {
+      const std::vector<double> v = ParseNumbers(params, kind);
+      const std::size_t want = kind == "sphere" ? 1 : kind == "box" ? 3 : 2;
+      GRASPQ_THROW_UNLESS(v.size() == want, "--object ", spec, ": ", kind, " needs ", want,
+                          " size(s) in metres, e.g. sphere:0.04, box:0.06x0.04x0.08, cylinder:0.03x0.1, capsule:0.02x0.08");
+      if (kind == "sphere") return objects::MakeSphere(v[0]);
+      if (kind == "box") return objects::MakeBox({v[0], v[1], v[2]});
+      if (kind == "cylinder") return objects::MakeCylinder(v[0], v[1]);
+      return objects::MakeCapsule(v[0], v[1]);
+    }
+    if (spec == "mug") return objects::MakeMug();
+    if (spec == "bottle") return objects::MakeBottle();
+    if (spec == "banana") return objects::MakeBanana();
+    throw InputError("--object: '" + spec +
+                     "' is neither a mesh file nor a generated object (sphere:R, box:XxYxZ, cylinder:RxH, "
+                     "capsule:RxL, mug, bottle, banana)");
+  }
+  objects::LoadOptions options;
+  options.scale = scale;
+  return objects::LoadObject(spec, options);
+}
+
+}  // namespace
+
+void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
+  auto* cmd = app.add_subcommand(
+      "plan", "Plan grasps: sample wrist poses and pre-shapes, close the hand, score, refine, check the approach");
+  auto a = std::make_shared<PlanArgs>();
+  cmd->add_option("--hand", a->hand, "Hand URDF (actuation sidecar beside it, e.g. data/hands/<h>/<h>.urdf)")
+      ->required();
+  cmd->add_option("--sidecar", a->sidecar, "Actuation sidecar (default: <urdf stem>.actuation.yaml beside it)");
+  cmd->add_option("--object", a->object,
+                  "Object mesh file (OBJ/STL/OFF/PLY) or generated object: sphere:R, box:XxYxZ, cylinder:RxH, "
+                  "capsule:RxL, mug, bottle, banana (metres)")
+      ->required();
+  cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--objective", a->objective, "qu (default), qf, qs, pcr, pgr or fc_pgr (force closure, then PGR)")
+      ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr"}));
+  cmd->add_option("--grasps", a->grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
+  cmd->add_option("--time", a->time, "Time budget [s]")->check(CLI::PositiveNumber);
+  cmd->add_option("--samples", a->samples, "Sample budget")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", a->seed, "Seed (same seed, same output, whatever --threads)");
+  cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", a->out, "Write the JSON result to this file (atomically) as well");
+  cmd->add_option("--friction", a->friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--table-height", a->table_height, "The object rests on a table top at this height [m]");
+  cmd->add_flag("--no-table", a->no_table, "No table: the object floats at the origin");
+  cmd->add_flag("--no-refine", a->no_refine, "Skip the NLopt refinement");
+  cmd->add_flag("--no-approach", a->no_approach, "Skip the OMPL approach check");
+  cmd->add_option("--preshape", a->preshape, "auto (synergies if the hand has them), actuators, or a synergy basis");
+  cmd->add_option("--synergies", a->synergies, "Synergies of a synergy pre-shape (nz)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--quiet", a->quiet, "No progress bar");
+  AddFormatOption(*cmd, &a->format);
+  cmd->callback([selected, a]() {
+    *selected = [a](const CommandContext& ctx) -> int {
+      kinematics::LoadOptions hand_options;
+      hand_options.sidecar_path = a->sidecar;
+      GRASPQ_THROW_UNLESS(FileExists(a->hand), "--hand: no such file '", a->hand, "'");
+      const kinematics::HandModel hand = kinematics::LoadHand(a->hand, hand_options);
+      const objects::ObjectModel object = LoadPlanObject(a->object, a->object_scale);
+      planner::PlanningScene scene;
+      if (a->no_table) {
+        scene.X_WO = Eigen::Isometry3d::Identity();
+      } else {
+        scene = planner::ObjectOnTable(object, a->table_height);
+      }
+      planner::PlannerOptions options;
+      options.objective = planner::ParseObjective(a->objective);
+      options.grasps = a->grasps;
+      options.time_limit = a->time;
+      options.max_samples = a->samples;
+      options.seed = a->seed;
+      options.threads = a->threads;
+      options.scoring.friction = a->friction;
+      options.refinement.enabled = !a->no_refine;
+      options.approach.enabled = !a->no_approach;
+      options.preshape.mode = a->preshape;
+      options.preshape.synergies = a->synergies;
+      options.Validate();
+
+      const bool bar = ctx.err_is_tty && !a->quiet;
+      planner::ProgressCallback progress;
+      if (bar) {
+        progress = [&ctx](const planner::PlanProgress& p) {
+          const int width = 30;
+          const int filled = static_cast<int>(std::round(p.fraction * width));
+          std::ostringstream line;
+          line << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+               << std::string(static_cast<std::size_t>(width - filled), ' ') << "] " << std::setw(3)
+               << static_cast<int>(std::round(100 * p.fraction)) << "%  samples " << p.samples << "  accepted "
+               << p.accepted << "  best " << std::setprecision(4) << p.best_score << "   ";
+          *ctx.err << line.str() << std::flush;
+        };
+      }
+      const planner::PlanResult result = planner::PlanGrasps(hand, object, scene, options, progress);
+      if (bar) *ctx.err << "\n";
+
+      PlanJsonInput input{hand, object, scene, options, result, a->hand, a->object};
+      const nlohmann::json doc = PlanResultToJson(input);
+      const std::string json_text = doc.dump(2) + "\n";
+      if (!a->out.empty()) WriteFileAtomically(a->out, json_text);
+      if (a->format == OutputFormat::kTable) {
+        *ctx.out << PlanResultTable(doc);
+      } else {
+        *ctx.out << json_text;
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace graspq::app
