@@ -38,7 +38,9 @@ int main(int argc, char** argv) {
 
   graspq::app::CommandAction selected;
   graspq::app::RegisterScoreCommand(app, &selected);
+  graspq::app::RegisterObjectCommand(app, &selected);
   graspq::app::RegisterHandCommand(app, &selected);
+  graspq::app::RegisterStudyCommand(app, &selected);
   graspq::app::RegisterPlanCommand(app, &selected);
   // @register-more
 

@@ -10,4 +10,5 @@ function(graspq_add_bench name)
 endfunction()
 
 graspq_add_bench(bench_quality SOURCES quality_bench.cc LIBS graspq::quality)
+graspq_add_bench(bench_objects SOURCES objects_bench.cc LIBS graspq::objects)
 graspq_add_bench(bench_kinematics SOURCES kinematics_bench.cc LIBS graspq::kinematics)

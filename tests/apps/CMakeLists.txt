@@ -11,3 +11,10 @@ graspq_add_test(hand_cli_tests
     hand_cli_test.cc
   LIBS graspq_app)
 add_dependencies(hand_cli_tests graspq_cli)
+
+# `graspq object ...` (objects issue): its own target, like the hand commands.
+graspq_add_test(object_cli_tests
+  SOURCES
+    object_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(object_cli_tests graspq_cli)
