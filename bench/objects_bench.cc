@@ -90,6 +90,17 @@ void BM_ClosestPoint(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosestPoint)->Arg(1000)->Arg(10000)->Arg(100000);
 
+void BM_ClosestPointNearSurface(benchmark::State& state) {  // the planner's case: within 1 mm of the surface
+  const o::ObjectModel& m = Model(static_cast<int>(state.range(0)));
+  const o::SurfaceSamples s = m.SampleSurface(1024, 3);
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < s.p_OS.size(); ++i) points.push_back(s.p_OS[i] + ((i % 2) ? 1e-3 : -1e-3) * s.n_O[i]);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(m.ClosestPoint(points[i++ & 1023]));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ClosestPointNearSurface)->Arg(1000)->Arg(10000)->Arg(100000);
+
 void BM_ClosestPointBruteForce(benchmark::State& state) {  // the ratio to BM_ClosestPoint is the BVH gain
   const o::ObjectModel& m = Model(static_cast<int>(state.range(0)));
   const auto points = QueryPoints();
