@@ -111,8 +111,7 @@ ObjectModel MakeBottle(const BottleParams& params = {}, const PrimitiveOptions& 
 /// Banana: curved capsule, closed single surface. Its centre line is the arc
 /// c(t) = arc_radius · (sin t, 0, 1 − cos t), t ∈ [−arc_angle/2, arc_angle/2], so O is at the middle
 /// of the centre line and the ends curve up towards +z; the tube radius is
-/// max_radius · sqrt(1 − (2t/arc_angle)²)^½-like taper (see docs/objects.md), closing to a point at
-/// each end.
+/// a(s) = max_radius · sqrt(1 − s²) with s = 2t / arc_angle (ellipsoidal ends closing to a point).
 ObjectModel MakeBanana(const BananaParams& params = {}, const PrimitiveOptions& options = {});
 
 /// The meshes of the everyday objects (same as the objects' meshes).

@@ -32,7 +32,8 @@ struct RepairOptions {
   bool repair = true;                     ///< false: only report; any defect becomes a problem.
   bool check_self_intersections = true;   ///< Run CGAL's self-intersection test (O(n log n)).
   bool allow_self_intersections = false;  ///< true: self-intersections are a warning, not a problem.
-  /// Throws InputError if inconsistent (allow_self_intersections without the check is fine).
+  /// Every combination of the flags is valid today (allow_self_intersections without the check is
+  /// simply unused); kept so that all option structs validate the same way. Never throws.
   void Validate() const;
 };
 
