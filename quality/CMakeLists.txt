@@ -5,5 +5,13 @@ graspq_add_library(quality
     src/contact.cc
     src/backend.cc
     src/grasp_matrix.cc
+    src/convex_hull.cc
+    src/grasp.cc
+    src/wrench_space.cc
+    src/support.cc
+    src/epsilon.cc
+    src/explicit_epsilon.cc
+    src/realizable_forces.cc
+    src/svd6.cc
   PUBLIC_DEPS graspq::common Eigen3::Eigen
   PRIVATE_DEPS Qhull::qhull_r Threads::Threads)

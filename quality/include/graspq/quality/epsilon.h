@@ -1,0 +1,96 @@
+#pragma once
+/// \file
+/// Ferrari–Canny Q_ε (radius of the largest origin-centred ball inside a grasp wrench space; 0
+/// without force closure) of GWS_S, GWS_F, GWS_U by support-function queries only — never
+/// enumerating the (m+1)^nc Minkowski points.
+///
+/// Algorithm (docs/measures.md, "Computing Q_ε"): grow an inner polytope P ⊂ GWS from support
+/// points (qhull, incremental); query the support function along the outward normal a of P's facet
+/// nearest the origin (offset b) and add the support point s(a) until the bounds meet:
+///  - lower bound L = b, certified because P ⊂ GWS (only once the origin is strictly inside P);
+///  - upper bound U = min over queried unit directions of h(u) (the GWS lies in u·w ≤ h(u));
+///  - a direction with h(u) ≤ 0 certifies "not force closure" (the GWS lies in u·w ≤ 0);
+///  - a wrench set of rank < 6 (checked before any hull is built) is "degenerate": never force
+///  closure,
+///    Q = 0, and the certificate is a unit direction orthogonal to its span.
+/// For linear cones the GWS is a polytope and the loop ends after finitely many queries at the
+/// exact value (up to rounding); for exact cones it converges to the tolerance.
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "graspq/quality/grasp.h"
+#include "graspq/quality/types.h"
+#include "graspq/quality/wrench_space.h"
+
+namespace graspq::quality {
+
+/// Numerical zero of the support function, relative to WrenchSpaceModel::scale: h(u) ≤
+/// kZeroSupportTolerance·scale counts as h(u) ≤ 0 (a certificate), and a facet offset ≤ it does not
+/// count as the origin being strictly inside. Rounding of h is ~1e-15·scale.
+inline constexpr double kZeroSupportTolerance = 1e-12;
+
+/// Options of ComputeEpsilon.
+struct EpsilonOptions {
+  /// Stop when U − L ≤ relative_tolerance·U. Default (std::nullopt): 1e-9 for linear cones, 1e-6
+  /// for exact cones. Must be in [0, 1).
+  std::optional<double> relative_tolerance;
+  /// Budget of support-function queries (the initial polytope uses 12 to ~20). ≥ 1.
+  int max_support_queries = 20000;
+  /// Throws graspq::InputError naming the field if an option is out of range.
+  void Validate() const;
+};
+
+/// Outcome of a Q_ε computation.
+enum class EpsilonStatus {
+  kForceClosure,     ///< The origin is strictly inside the GWS: lower > 0.
+  kNotForceClosure,  ///< A certificate direction u with h(u) ≤ 0 (numerically) was found: Q = 0.
+  kDegenerate,       ///< The wrench set has rank < 6 (never force closure): Q = 0.
+  /// Neither a positive lower bound nor a certificate within the query budget (only possible for
+  /// exact cones with the origin on or extremely near the GWS boundary): 0 ≤ Q ≤ upper.
+  kUndecided,
+};
+
+/// "force_closure" / "not_force_closure" / "degenerate" / "undecided".
+const char* ToString(EpsilonStatus status);
+
+/// Result of ComputeEpsilon. All wrench quantities are in N (moments divided by ρ).
+struct EpsilonResult {
+  WrenchSpace space = WrenchSpace::kF;
+  EpsilonStatus status = EpsilonStatus::kUndecided;
+  /// True when the bounds met the tolerance (always true for kNotForceClosure and kDegenerate).
+  bool converged = false;
+  double lower = 0.0;  ///< Certified lower bound L on Q [N] (0 unless force closure).
+  double upper = 0.0;  ///< Upper bound U on Q [N] (0 when not force closure or degenerate).
+  double value = 0.0;  ///< The reported Q: `lower` (conservative); exactly 0 without force closure.
+  /// Unit direction u along which the GWS comes closest to the origin (the query that gave
+  /// `upper`); for kNotForceClosure / kDegenerate the certificate direction.
+  Vector6d weakest_direction = Vector6d::Zero();
+  /// kNotForceClosure / kDegenerate: unit u with h(u) ≤ 0 up to rounding (see certificate_support).
+  std::optional<Vector6d> certificate;
+  double certificate_support = 0.0;  ///< h(certificate) as computed (≤ zero_tolerance) [N].
+  double zero_tolerance = 0.0;       ///< Numerical zero for h used in the certificate test [N].
+  double relative_tolerance = 0.0;   ///< The tolerance used.
+  int rank = 0;                      ///< Rank of the wrench set (6 unless degenerate).
+  int support_queries = 0;           ///< Support-function evaluations.
+  int hull_vertices = 0;             ///< Vertices of the final inner polytope.
+  int hull_facets = 0;               ///< Facets of the final inner polytope.
+  double seconds = 0.0;              ///< Wall time of the computation.
+  WrenchConventions conventions;     ///< Conventions the result was computed with.
+};
+
+/// Q_ε of GWS_space for `grasp`. Throws graspq::InputError for invalid input (Grasp::Validate,
+/// EpsilonOptions::Validate, space == kU without an actuation matrix) and graspq::InternalError
+/// with a reproducible case if qhull fails. Thread-safe: no global state; different calls may run
+/// concurrently.
+EpsilonResult ComputeEpsilon(const Grasp& grasp, WrenchSpace space,
+                             const EpsilonOptions& options = {});
+
+/// Same, on a prebuilt wrench-space model.
+EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions& options = {});
+
+/// The default relative tolerance for a cone model (1e-9 linear, 1e-6 exact).
+double DefaultRelativeTolerance(ConeModel model);
+
+}  // namespace graspq::quality
