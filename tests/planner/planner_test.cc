@@ -1,0 +1,209 @@
+// End-to-end planning runs on bundled hands and objects with small budgets.
+#include "graspq/planner/planner.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "graspq/common/error.h"
+#include "graspq/objects/primitives.h"
+#include "graspq/planner/selection.h"
+#include "graspq/quality/epsilon.h"
+#include "planner_test_util.h"
+
+namespace graspq::planner {
+namespace {
+
+using testing::BundledHand;
+using testing::MeasurePenetration;
+
+PlannerOptions SmallBudget(int samples, int grasps = 2) {
+  PlannerOptions o;
+  o.max_samples = samples;
+  o.grasps = grasps;
+  o.time_limit = 600;  // the sample budget decides (deterministic)
+  o.threads = 2;
+  o.refinement.nlopt.max_evaluations = 12;
+  o.refinement.candidates = grasps;
+  o.approach.max_iterations = 500;
+  return o;
+}
+
+/// Checks every returned grasp: force closure, contacts on the surface, no penetration, re-evaluated
+/// measures equal the reported ones.
+void CheckGrasps(const kinematics::HandModel& hand, const objects::ObjectModel& object, const PlanningScene& scene,
+                 const PlanResult& r, bool require_force_closure = true) {
+  ASSERT_FALSE(r.grasps.empty()) << "no grasp; samples " << r.summary.samples;
+  const CollisionScene collision(hand, object, scene.X_WO, scene.obstacles);
+  const Eigen::Isometry3d X_OW = scene.X_WO.inverse();
+  for (const PlannedGrasp& g : r.grasps) {
+    SCOPED_TRACE("rank " + std::to_string(g.rank));
+    if (require_force_closure) {
+      EXPECT_TRUE(g.force_closure);
+      EXPECT_GT(g.measures.q_u.value, 0.0);
+    }
+    EXPECT_GT(g.score, 0.0);
+    ASSERT_FALSE(g.contacts.empty());
+    ASSERT_EQ(g.contacts.size(), g.model.grasp.contacts.size());
+    for (const HandContact& c : g.contacts) {
+      EXPECT_LT(std::abs(object.SignedDistance(X_OW * c.p_W)), 1e-6) << "contact off the surface";
+      EXPECT_NEAR(c.n_W.norm(), 1.0, 1e-9);
+      // The inward normal points into the object: a point slightly inside along it is inside.
+      EXPECT_LT(object.SignedDistance(X_OW * (c.p_W + 1e-3 * c.n_W)), 0.0);
+    }
+    const auto pen = MeasurePenetration(hand, object, collision, g.X_WH, g.q, 0.0);
+    EXPECT_LT(pen.object, 5e-4);
+    EXPECT_LT(pen.table, 5e-4);
+    // Re-scoring the grasp values reproduces the measures exactly (same code, same inputs).
+    const quality::EpsilonResult qu = quality::ComputeEpsilon(g.model.grasp, quality::WrenchSpace::kU);
+    EXPECT_EQ(qu.value, g.measures.q_u.value);
+    EXPECT_EQ(qu.status, g.measures.q_u.status);
+  }
+  // Distinct.
+  for (std::size_t i = 0; i < r.grasps.size(); ++i) {
+    for (std::size_t j = i + 1; j < r.grasps.size(); ++j) {
+      EXPECT_GE(PoseDistance(r.grasps[i].sample.X_WH, r.grasps[j].sample.X_WH, 0.05), 0.02 - 1e-12);
+    }
+    if (i > 0) {
+      EXPECT_GE(r.grasps[i - 1].score, r.grasps[i].score);
+    }
+  }
+}
+
+void ExpectSameGrasps(const PlanResult& a, const PlanResult& b) {
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  EXPECT_EQ(a.summary.samples, b.summary.samples);
+  EXPECT_EQ(a.summary.rejections, b.summary.rejections);
+  for (std::size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_EQ(a.grasps[i].candidate, b.grasps[i].candidate);
+    EXPECT_EQ(a.grasps[i].score, b.grasps[i].score);
+    EXPECT_EQ(a.grasps[i].X_WH.matrix(), b.grasps[i].X_WH.matrix());
+    EXPECT_EQ(a.grasps[i].q, b.grasps[i].q);
+    EXPECT_EQ(a.grasps[i].measures.q_u.value, b.grasps[i].measures.q_u.value);
+    EXPECT_EQ(a.grasps[i].approach.status, b.grasps[i].approach.status);
+  }
+}
+
+TEST(PlannerRun, ParallelJawOnBoxFindsForceClosureAndIsDeterministicAcrossThreadCounts) {
+  const auto hand = BundledHand("parallel_jaw");
+  const auto box = objects::MakeBox({0.06, 0.04, 0.08});
+  const PlanningScene scene = ObjectOnTable(box, 0.0);
+  PlannerOptions o = SmallBudget(400);
+  const PlanResult r2 = PlanGrasps(hand, box, scene, o);
+  CheckGrasps(hand, box, scene, r2);
+  EXPECT_EQ(r2.summary.stop_reason, "sample_budget");
+  EXPECT_EQ(r2.summary.samples, 400u);
+  // Rejections and acceptances add up to the samples.
+  std::uint64_t total = r2.summary.accepted;
+  for (const auto& [k, v] : r2.summary.rejections) total += v;
+  EXPECT_EQ(total, r2.summary.samples);
+  // Parallel jaw contacts come in patches: several per jaw (two point contacts are never force closure).
+  for (const auto& g : r2.grasps) EXPECT_GE(g.contacts.size(), 4u);
+  o.threads = 1;
+  const PlanResult r1 = PlanGrasps(hand, box, scene, o);
+  ExpectSameGrasps(r1, r2);
+}
+
+TEST(PlannerRun, ThreeFingerAdaptiveGripperOnCylinder) {
+  const auto hand = BundledHand("adaptive_gripper_3f");
+  const auto cylinder = objects::MakeCylinder(0.03, 0.1);
+  const PlanningScene scene = ObjectOnTable(cylinder, 0.0);
+  const PlanResult r = PlanGrasps(hand, cylinder, scene, SmallBudget(500));
+  CheckGrasps(hand, cylinder, scene, r);
+}
+
+TEST(PlannerRun, AnthropomorphicHandOnSphereWithSynergyPreShapes) {
+  const auto hand = BundledHand("anthropomorphic20");
+  const auto sphere = objects::MakeSphere(0.04);
+  const PlanningScene scene = ObjectOnTable(sphere, 0.0);
+  PlannerOptions o = SmallBudget(200);
+  const PlanResult r = PlanGrasps(hand, sphere, scene, o);
+  EXPECT_EQ(r.preshape_kind, "synergy");
+  EXPECT_EQ(r.preshape_basis, "pca");
+  CheckGrasps(hand, sphere, scene, r);
+  // Same seed, same output.
+  ExpectSameGrasps(r, PlanGrasps(hand, sphere, scene, o));
+}
+
+TEST(PlannerRun, AnthropomorphicHandOnMug) {
+  const auto hand = BundledHand("anthropomorphic20");
+  const auto mug = objects::MakeMug();
+  const PlanningScene scene = ObjectOnTable(mug, 0.0);
+  const PlanResult r = PlanGrasps(hand, mug, scene, SmallBudget(200, 1));
+  CheckGrasps(hand, mug, scene, r);
+}
+
+TEST(PlannerRun, ScannedBunnyMeshFindsForceClosure) {
+  objects::LoadOptions lo;
+  lo.repair.check_self_intersections = false;  // 75k triangles; CGAL finds none (objects tests)
+  const objects::ObjectModel raw = objects::LoadObject(GRASPQ_BUNNY_MESH, lo);
+  // bunny00.off spans ~0.15 m already; rescale it to ~8 cm so that the hands can hold it.
+  const double size = raw.bounding_box().sizes().maxCoeff();
+  objects::TriangleMesh mesh = raw.mesh();
+  for (auto& v : mesh.vertices) v *= 0.08 / size;
+  objects::RepairOptions repair;
+  repair.check_self_intersections = false;
+  const objects::ObjectModel bunny = objects::ObjectModel::FromMesh(mesh, "bunny00.off (scaled)", {}, repair);
+  const auto hand = BundledHand("adaptive_gripper_3f");
+  const PlanningScene scene = ObjectOnTable(bunny, 0.0);
+  const PlanResult r = PlanGrasps(hand, bunny, scene, SmallBudget(300, 1));
+  CheckGrasps(hand, bunny, scene, r);
+}
+
+TEST(PlannerRun, NoForceClosureIsAnOutcomeNotAnError) {
+  // A parallel jaw cannot hold a 20 cm sphere (opening 9 cm): no grasp, statistics, no exception.
+  const auto hand = BundledHand("parallel_jaw");
+  const auto big = objects::MakeSphere(0.1);
+  const PlanResult r = PlanGrasps(hand, big, ObjectOnTable(big, 0.0), SmallBudget(64));
+  EXPECT_EQ(r.status, PlanStatus::kNoGraspFound);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.summary.samples, 64u);
+  EXPECT_EQ(r.summary.accepted, 0u);
+  EXPECT_FALSE(r.summary.rejections.empty());
+}
+
+TEST(PlannerRun, RobustnessObjectiveScoresWithPgr) {
+  const auto hand = BundledHand("parallel_jaw");
+  const auto box = objects::MakeBox({0.06, 0.04, 0.08});
+  const PlanningScene scene = ObjectOnTable(box, 0.0);
+  PlannerOptions o = SmallBudget(300, 1);
+  o.objective = Objective::kForceClosureThenPGR;
+  o.scoring.pgr_max_evaluations = 100;
+  const PlanResult r = PlanGrasps(hand, box, scene, o);
+  CheckGrasps(hand, box, scene, r);
+  ASSERT_TRUE(r.grasps[0].measures.pgr.has_value());
+  EXPECT_EQ(r.grasps[0].measures.pgr->value, r.grasps[0].score);
+  EXPECT_TRUE(r.grasps[0].measures.pcr.has_value());
+}
+
+TEST(Planner, RejectsInvalidOptionsWithTheFieldNamed) {
+  const auto hand = BundledHand("parallel_jaw");
+  const auto box = objects::MakeBox({0.06, 0.04, 0.08});
+  PlannerOptions o;
+  o.grasps = 0;
+  try {
+    PlanGrasps(hand, box, ObjectOnTable(box), o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grasps"), std::string::npos);
+  }
+  o = PlannerOptions{};
+  o.closing.contact_tolerance = -1;
+  EXPECT_THROW(PlanGrasps(hand, box, ObjectOnTable(box), o), InputError);
+  EXPECT_THROW(ParseObjective("qx"), InputError);
+  EXPECT_EQ(ParseObjective("fc_pgr"), Objective::kForceClosureThenPGR);
+}
+
+TEST(Planner, HandApproachFramesOfTheBundledHands) {
+  double reach = 0;
+  const ApproachFrame jaw = HandApproachFrame(BundledHand("parallel_jaw"), &reach);
+  EXPECT_TRUE(jaw.a_H.isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_NEAR(jaw.p_HP.z(), 0.0, 1e-12);  // palm box top face at z = 0
+  EXPECT_NEAR(reach, 0.051, 1e-9);        // jaws (z up to 0.051)
+  const ApproachFrame hand = HandApproachFrame(BundledHand("anthropomorphic20"), &reach);
+  EXPECT_TRUE(hand.a_H.isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_GT(reach, 0.0);
+}
+
+}  // namespace
+}  // namespace graspq::planner

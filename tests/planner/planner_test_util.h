@@ -1,0 +1,41 @@
+#pragma once
+// Shared helpers of the planner tests: bundled hands, independent geometric checks of a grasp.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "graspq/kinematics/forward_kinematics.h"
+#include "graspq/kinematics/urdf_loader.h"
+#include "graspq/objects/object_model.h"
+#include "graspq/planner/collision.h"
+
+namespace graspq::planner::testing {
+
+inline kinematics::HandModel BundledHand(const std::string& name) {
+  return kinematics::LoadHand(std::string(GRASPQ_DATA_DIR) + "/hands/" + name + "/" + name + ".urdf");
+}
+
+/// Independent penetration check: the deepest point of the hand's probe points (sampled on every link's
+/// collision surface) inside the object, using the object's own signed distance (not FCL), and the
+/// deepest below the table plane z = table_height. Both ≥ 0 [m].
+struct Penetration {
+  double object = 0;
+  double table = 0;
+};
+inline Penetration MeasurePenetration(const kinematics::HandModel& hand, const objects::ObjectModel& object,
+                                      const CollisionScene& scene, const Eigen::Isometry3d& X_WH,
+                                      const Eigen::VectorXd& q, double table_height) {
+  Penetration p;
+  const auto X = kinematics::ForwardKinematics(hand, X_WH, q);
+  const Eigen::Isometry3d X_OW = scene.X_WO().inverse();
+  for (int l = 0; l < static_cast<int>(hand.links.size()); ++l) {
+    for (const Eigen::Vector3d& p_L : scene.Probes(l)) {
+      const Eigen::Vector3d p_W = X[static_cast<std::size_t>(l)] * p_L;
+      p.object = std::max(p.object, -object.SignedDistance(X_OW * p_W));
+      p.table = std::max(p.table, table_height - p_W.z());
+    }
+  }
+  return p;
+}
+
+}  // namespace graspq::planner::testing
