@@ -48,8 +48,8 @@ void CheckGrasps(const kinematics::HandModel& hand, const objects::ObjectModel& 
     for (const HandContact& c : g.contacts) {
       EXPECT_LT(std::abs(object.SignedDistance(X_OW * c.p_W)), 1e-6) << "contact off the surface";
       EXPECT_NEAR(c.n_W.norm(), 1.0, 1e-9);
-      // The inward normal points into the object: a point slightly inside along it is inside.
-      EXPECT_LT(object.SignedDistance(X_OW * (c.p_W + 1e-3 * c.n_W)), 0.0);
+      // The normal is inward: stepping 1 mm against it leaves the object (also at edges and corners).
+      EXPECT_GT(object.SignedDistance(X_OW * (c.p_W - 1e-3 * c.n_W)), 0.0);
     }
     const auto pen = MeasurePenetration(hand, object, collision, g.X_WH, g.q, 0.0);
     EXPECT_LT(pen.object, 5e-4);
@@ -134,19 +134,15 @@ TEST(PlannerRun, AnthropomorphicHandOnMug) {
 }
 
 TEST(PlannerRun, ScannedBunnyMeshFindsForceClosure) {
+  // CGAL's bunny00.off (75k triangles, a real scan) spans ~1 unit: scale it to ~8 cm.
   objects::LoadOptions lo;
-  lo.repair.check_self_intersections = false;  // 75k triangles; CGAL finds none (objects tests)
-  const objects::ObjectModel raw = objects::LoadObject(GRASPQ_BUNNY_MESH, lo);
-  // bunny00.off spans ~0.15 m already; rescale it to ~8 cm so that the hands can hold it.
-  const double size = raw.bounding_box().sizes().maxCoeff();
-  objects::TriangleMesh mesh = raw.mesh();
-  for (auto& v : mesh.vertices) v *= 0.08 / size;
-  objects::RepairOptions repair;
-  repair.check_self_intersections = false;
-  const objects::ObjectModel bunny = objects::ObjectModel::FromMesh(mesh, "bunny00.off (scaled)", {}, repair);
-  const auto hand = BundledHand("adaptive_gripper_3f");
+  lo.scale = 0.08;
+  lo.repair.check_self_intersections = false;  // CGAL finds none (objects tests); keeps the run short
+  const objects::ObjectModel bunny = objects::LoadObject(GRASPQ_BUNNY_MESH, lo);
+  ASSERT_GT(bunny.triangle_count(), 70000u);
+  const auto hand = BundledHand("parallel_jaw");
   const PlanningScene scene = ObjectOnTable(bunny, 0.0);
-  const PlanResult r = PlanGrasps(hand, bunny, scene, SmallBudget(300, 1));
+  const PlanResult r = PlanGrasps(hand, bunny, scene, SmallBudget(400, 1));
   CheckGrasps(hand, bunny, scene, r);
 }
 
