@@ -10,3 +10,10 @@ graspq_add_test(kinematics_tests
     synergy_test.cc
     validation_test.cc
   LIBS graspq::kinematics nlohmann_json::nlohmann_json)
+
+# The bundled hand files are generated: they must match scripts/generate_hands.py (deterministic).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME kinematics_generated_hands_up_to_date
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/generate_hands.py --check)
+endif()

@@ -87,6 +87,8 @@ TEST(ForwardKinematics, WristPoseComposesOnTheLeft) {
     const LinkPoses local = ForwardKinematics(model, Eigen::Isometry3d::Identity(), q);
     const LinkPoses world = ForwardKinematics(model, X_WH, q);
     ASSERT_EQ(world.size(), model.links.size());
+    const LinkPoses from_state = ForwardKinematics(model, HandState{X_WH, q});
+    for (size_t i = 0; i < world.size(); ++i) EXPECT_TRUE(from_state[i].isApprox(world[i], 0.0));
     for (size_t i = 0; i < world.size(); ++i) {
       EXPECT_LT(((X_WH * local[i]).matrix() - world[i].matrix()).cwiseAbs().maxCoeff(), 1e-14) << name;
     }

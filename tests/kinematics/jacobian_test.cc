@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -36,18 +37,19 @@ class JacobianFd : public ::testing::TestWithParam<std::string> {};
 TEST_P(JacobianFd, MatchesCentralDifferences) {
   const HandModel model = LoadBundled(GetParam());
   std::mt19937 rng(20240611);
-  std::uniform_int_distribution<int> link_dist(0, static_cast<int>(model.links.size()) - 1);
   std::uniform_real_distribution<double> coord(-0.03, 0.03);
   for (int trial = 0; trial < 6; ++trial) {
     const Eigen::VectorXd q = testing::RandomPosture(model, &rng);
     const Eigen::Isometry3d X_WH = testing::RandomPose(&rng);
     const LinkPoses X = ForwardKinematics(model, X_WH, q);
+    // A random point on every link (so mimic chains are always covered), in random order.
     std::vector<LinkPoint> contacts;
-    for (int c = 0; c < 5; ++c) {
-      contacts.push_back({link_dist(rng), Eigen::Vector3d(coord(rng), coord(rng), coord(rng))});
+    for (int l = 0; l < static_cast<int>(model.links.size()); ++l) {
+      contacts.push_back({l, Eigen::Vector3d(coord(rng), coord(rng), coord(rng))});
     }
+    std::shuffle(contacts.begin(), contacts.end(), rng);
     const Eigen::MatrixXd J = HandJacobian(model, X, contacts);
-    ASSERT_EQ(J.rows(), 15);
+    ASSERT_EQ(J.rows(), 3 * static_cast<Eigen::Index>(model.links.size()));
     ASSERT_EQ(J.cols(), model.nq());
     for (size_t c = 0; c < contacts.size(); ++c) {
       const Eigen::MatrixXd Jn = NumericPointJacobian(model, X_WH, q, contacts[c].link, contacts[c].p_L, 1e-6);
