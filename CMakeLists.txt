@@ -51,10 +51,11 @@ add_subdirectory(quality)
 add_subdirectory(kinematics)
 add_subdirectory(objects)
 add_subdirectory(planner)
+add_subdirectory(experiments)
 
 add_library(graspq INTERFACE)
 add_library(graspq::graspq ALIAS graspq)
-target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner)
+target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments)
 set_target_properties(graspq PROPERTIES EXPORT_NAME graspq)
 
 add_subdirectory(apps)
@@ -69,7 +70,7 @@ endif()
 
 # ---- Install and package config: find_package(graspq) gives graspq::quality ... ----
 include(CMakePackageConfigHelpers)
-install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq graspq_ompl
+install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq graspq_ompl
         EXPORT graspqTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

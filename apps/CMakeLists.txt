@@ -6,11 +6,12 @@ add_library(graspq_app STATIC
   commands/score.cc
   commands/object.cc
   commands/hand.cc
+  commands/study.cc
   commands/plan.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)
-target_link_libraries(graspq_app PUBLIC graspq::graspq nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+target_link_libraries(graspq_app PUBLIC graspq::graspq graspq::experiments nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 graspq_warnings(graspq_app)
 
 add_executable(graspq_cli main.cc)

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   graspq::app::RegisterScoreCommand(app, &selected);
   graspq::app::RegisterObjectCommand(app, &selected);
   graspq::app::RegisterHandCommand(app, &selected);
+  graspq::app::RegisterStudyCommand(app, &selected);
   graspq::app::RegisterPlanCommand(app, &selected);
   // @register-more
 

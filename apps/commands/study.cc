@@ -1,0 +1,209 @@
+// `graspq study paper --out DIR`: the paper's simulated study (Sec. IV-C and V) on the bundled
+// anthropomorphic hand; one CSV and one plot (PNG + SVG) per figure, and a JSON summary of the paper's
+// qualitative observations checked on the computed data. docs/paper-study.md.
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "commands/command.h"
+#include "graspq/common/error.h"
+#include "graspq/experiments/paper_study.h"
+#include "graspq/experiments/resources.h"
+#include "graspq/kinematics/synergy.h"
+#include "graspq/kinematics/urdf_loader.h"
+#include "io/output.h"
+
+namespace graspq::app {
+namespace {
+
+struct StudyArgs {
+  std::string out_dir;
+  std::string hand;
+  std::string synergies_file;
+  std::string synergies_key;
+  std::string synergy_basis = "pca";
+  std::string pcr_method = "bicchi_cost";
+  std::vector<double> friction_grid;
+  std::vector<double> max_force_grid;
+  double friction = 0.8;
+  double max_force = 30.0;
+  double min_force = 1.0;
+  int max_synergies = 6;
+  int fig7_synergies = 3;
+  int threads = 0;
+  bool no_plots = false;
+  std::string plot_script;
+  std::string power_contacts;
+  OutputFormat format = OutputFormat::kJson;
+};
+
+// "finger:link:alpha,finger:link:alpha,..." -> contacts.
+std::vector<experiments::LinkFractionContact> ParseContacts(const std::string& text) {
+  std::vector<experiments::LinkFractionContact> out;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    const size_t a = item.find(':'), b = item.find(':', a == std::string::npos ? a : a + 1);
+    GRASPQ_THROW_UNLESS(a != std::string::npos && b != std::string::npos, "--power-contacts: '", item,
+                        "' is not finger:link:alpha");
+    experiments::LinkFractionContact c;
+    c.finger = item.substr(0, a);
+    const std::string link = item.substr(a + 1, b - a - 1), alpha = item.substr(b + 1);
+    size_t used_link = 0, used_alpha = 0;
+    try {
+      c.link = std::stoi(link, &used_link);
+      c.alpha = std::stod(alpha, &used_alpha);
+    } catch (const std::logic_error&) {
+      used_link = used_alpha = 0;
+    }
+    GRASPQ_THROW_UNLESS(used_link == link.size() && used_alpha == alpha.size() && !link.empty() && !alpha.empty(),
+                        "--power-contacts: '", item, "' is not finger:link:alpha");
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string Join(const std::vector<double>& v) {
+  std::ostringstream s;
+  s.precision(15);  // plot labels and series selection (the script compares to 1e-9 relative)
+  for (size_t i = 0; i < v.size(); ++i) s << (i ? " " : "") << v[i];
+  return s.str();
+}
+
+int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
+  const std::string hand_path =
+      a.hand.empty() ? experiments::FindDataFile("hands/anthropomorphic20/anthropomorphic20.urdf") : a.hand;
+  const kinematics::HandModel hand = kinematics::LoadHand(hand_path);
+  GRASPQ_THROW_UNLESS(hand.nq() == 20, "study paper: hand '", hand_path, "' has nq = ", hand.nq(),
+                      "; the paper's reference posture q_m needs the 20-DOF anthropomorphic hand");
+
+  Eigen::MatrixXd S;
+  std::string source;
+  if (!a.synergies_file.empty()) {
+    S = experiments::LoadStudySynergyMatrix(a.synergies_file, hand.nq(), a.synergies_key);
+    source = "file " + a.synergies_file + (a.synergies_key.empty() ? "" : " (" + a.synergies_key + ")");
+  } else {
+    const kinematics::SynergyBasis& b = hand.Synergy(a.synergy_basis);
+    S = b.S;
+    source = "hand " + hand.name + " basis '" + b.name + "' (" + b.source + ")";
+  }
+
+  experiments::PaperStudyOptions o;
+  o.friction = a.friction;
+  o.max_force = a.max_force;
+  o.min_force = a.min_force;
+  if (!a.friction_grid.empty()) o.friction_grid = a.friction_grid;
+  if (!a.max_force_grid.empty()) o.max_force_grid = a.max_force_grid;
+  o.max_synergies = a.max_synergies;
+  o.fig7_synergies = a.fig7_synergies;
+  o.pcr.method = quality::ParsePcrMethod(a.pcr_method, "--pcr-method");
+  if (!a.power_contacts.empty()) o.power_contacts = ParseContacts(a.power_contacts);
+  o.threads = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  const experiments::PaperStudyResult result =
+      experiments::RunPaperStudy(hand, experiments::PaperReferencePosture(), S, source, o);
+  const std::vector<experiments::Observation> obs = experiments::CheckPaperObservations(result);
+  nlohmann::json summary = nlohmann::json::parse(experiments::PaperStudyJson(result, obs));
+  summary["hand"] = hand_path;
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  GRASPQ_THROW_UNLESS(!ec && std::filesystem::is_directory(a.out_dir), "--out '", a.out_dir,
+                      "': cannot create the directory (", ec.message(), ")");
+  const std::filesystem::path dir(a.out_dir);
+  WriteFileAtomically((dir / "fig4.csv").string(), experiments::Fig4Csv(result));
+  WriteFileAtomically((dir / "fig5.csv").string(), experiments::Fig5Csv(result));
+  WriteFileAtomically((dir / "fig6.csv").string(), experiments::Fig6Csv(result));
+  WriteFileAtomically((dir / "fig7.csv").string(), experiments::Fig7Csv(result));
+
+  nlohmann::json plots = {{"made", false}};
+  if (!a.no_plots) {
+    const std::string script = a.plot_script.empty() ? experiments::FindScriptFile("plot_study.gp") : a.plot_script;
+    std::vector<std::string> expected;
+    for (int f = 4; f <= 7; ++f) {
+      for (const char* ext : {"png", "svg"}) expected.push_back((dir / ("fig" + std::to_string(f) + "." + ext)).string());
+    }
+    const std::string unit = o.pcr.method == quality::PcrMethod::kBicchiCost ? "N^2" : "N";
+    const experiments::PlotRun run = experiments::RunGnuplot(
+        script,
+        {{"dir", dir.string()}, {"mu_grid", Join(o.friction_grid)}, {"fmax_grid", Join(o.max_force_grid)},
+         {"pgr_unit", unit}, {"nz7", std::to_string(o.fig7_synergies)}, {"mu0", Join({o.friction})},
+         {"fmax0", Join({o.max_force})}},
+        (dir / "plot.log").string(), expected);
+    plots = {{"made", run.ran && run.exit_code == 0 && run.outputs.size() == expected.size()},
+             {"command", run.command},
+             {"exit_code", run.exit_code},
+             {"log", run.log_path},
+             {"files", run.outputs}};
+    if (!run.ran) {
+      *ctx.err << "graspq: warning: gnuplot could not be started; no plots were made (CSV files are written)\n";
+    } else if (run.exit_code != 0 || run.outputs.size() != expected.size()) {
+      *ctx.err << "graspq: warning: gnuplot failed (exit " << run.exit_code << "); see " << run.log_path << "\n";
+    }
+  }
+  summary["plots"] = plots;
+  summary["files"] = {(dir / "fig4.csv").string(), (dir / "fig5.csv").string(), (dir / "fig6.csv").string(),
+                      (dir / "fig7.csv").string(), (dir / "summary.json").string()};
+  const std::string text = summary.dump(2) + "\n";
+  WriteFileAtomically((dir / "summary.json").string(), text);
+
+  if (a.format == OutputFormat::kJson) {
+    *ctx.out << text;
+  } else {
+    std::ostringstream t;
+    t << "Paper study (" << quality::PcrMethodName(o.pcr.method) << " PCR, synergies: " << source << ")\n";
+    t << "Output: " << dir.string() << "\n\n";
+    t << std::left << std::setw(36) << "observation" << std::setw(8) << "figures" << "holds\n";
+    for (const auto& ob : obs) {
+      t << std::left << std::setw(36) << ob.id << std::setw(8) << ob.figures << (ob.holds ? "yes" : "NO") << "\n";
+    }
+    t << "\nFig. 4 (5-contact precision grasp): nz, PCR, PGR\n";
+    for (const auto& r : result.fig4) t << "  " << r.nz << "  " << r.pcr.value << "  " << r.pgr.value << "\n";
+    t << "time: " << result.seconds << " s\n";
+    *ctx.out << t.str();
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterStudyCommand(CLI::App& app, CommandAction* selected) {
+  auto* study = app.add_subcommand("study", "Reproduce published experiments");
+  study->require_subcommand(1);
+  auto* cmd = study->add_subcommand(
+      "paper",
+      "The paper's simulated study (Figs. 4-7: PCR/PGR vs synergies, PGR/Q_F vs contacts, mu, f_max, "
+      "fully vs underactuated) on the anthropomorphic hand; CSV + PNG/SVG per figure and a JSON check of "
+      "the paper's observations");
+  auto a = std::make_shared<StudyArgs>();
+  cmd->add_option("--out", a->out_dir, "Output directory (created if needed)")->required();
+  cmd->add_option("--hand", a->hand, "Hand URDF (default: the bundled anthropomorphic20)");
+  cmd->add_option("--synergies", a->synergies_file,
+                  "Synergy matrix file (nq x n): JSON/YAML (S_full of the SynGrasp reference data is found "
+                  "automatically) or plain text rows; default: the hand's synergy basis");
+  cmd->add_option("--synergies-key", a->synergies_key, "Field of the matrix in a JSON/YAML --synergies file");
+  cmd->add_option("--synergy-basis", a->synergy_basis, "Named synergy basis of the hand (default pca)");
+  cmd->add_option("--pcr-method", a->pcr_method, "PCR of each combination: bicchi_cost (paper, default) or exact");
+  cmd->add_option("--mu", a->friction, "Friction coefficient of Figs. 4, 5 and the f_max sweeps (default 0.8)");
+  cmd->add_option("--fmax", a->max_force, "Force bound f_max [N] of Figs. 4, 5 and the mu sweeps (default 30)");
+  cmd->add_option("--fmin", a->min_force, "Minimum normal force f_min [N] (default 1)");
+  cmd->add_option("--mu-grid", a->friction_grid, "mu values of Figs. 6, 7 (default 0.3 0.5 0.8 1.0)")->delimiter(',');
+  cmd->add_option("--fmax-grid", a->max_force_grid, "f_max values [N] of Figs. 6, 7 (default 10 20 30 40)")
+      ->delimiter(',');
+  cmd->add_option("--max-synergies", a->max_synergies, "Largest nz of Figs. 4, 5 (default 6)");
+  cmd->add_option("--fig7-synergies", a->fig7_synergies, "nz of the underactuated PGR of Fig. 7 (default 3)");
+  cmd->add_option("--power-contacts", a->power_contacts,
+                  "Replace the 6 power-grasp contacts: finger:link:alpha,... (default thumb:3:0.5,thumb:4:1,"
+                  "index:3:0.5,index:4:1,middle:3:0.5,middle:4:1)");
+  cmd->add_option("--threads", a->threads, "Worker threads (default: all cores; results do not depend on it)");
+  cmd->add_flag("--no-plots", a->no_plots, "Write the CSV and JSON files only");
+  cmd->add_option("--plot-script", a->plot_script, "gnuplot script (default: the bundled scripts/plot_study.gp)");
+  AddFormatOption(*cmd, &a->format);
+  cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunStudy(*a, ctx); }; });
+}
+
+}  // namespace graspq::app

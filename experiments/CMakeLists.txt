@@ -1,0 +1,17 @@
+# graspq::experiments — studies and benchmarks built on the libraries: the paper's simulated study,
+# ranking of candidate grasps, and the actuation-scheme benchmark. Depends on everything below it.
+graspq_add_library(experiments
+  SOURCES
+    src/csv.cc
+    src/link_contacts.cc
+    src/paper_study.cc
+    src/resources.cc
+  PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects graspq::planner
+  # Header-only and used in .cc files only: kept out of the exported interface (the installed package
+  # config does not look for nlohmann_json).
+  PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> yaml-cpp Threads::Threads)
+# Where bundled data and scripts are found from a build tree and from an installed prefix (resources.h).
+target_compile_definitions(graspq_experiments PRIVATE
+  GRASPQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRASPQ_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_study.gp
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/graspq/scripts)

@@ -1,0 +1,211 @@
+#pragma once
+/// \file
+/// The simulated study of the paper (Pozzi, Malvezzi, Prattichizzo, "Grasp quality evaluation in
+/// underactuated robotic hands", Sec. IV-C and V; PCR/PGR from RA-L 2(1):329–336, 2017) on a 20-DOF
+/// anthropomorphic hand at its reference posture q_m, with contacts on a virtual object
+/// (link_contacts.h). docs/paper-study.md describes the set-up, the figures and the checks.
+///
+/// Grasps (PaperGrasps): precision grasps with 2 (thumb, index), 3 (+ middle), 4 (+ ring) and
+/// 5 (+ little) fingertip contacts, and a 6-contact power grasp with two contacts on each of thumb,
+/// index and middle (middle-phalanx pad at α = 0.5 of link 3, fingertip at α = 1 of link 4), in the
+/// order thumb, thumb, index, index, middle, middle. Figure 6's "number of contacts" axis is
+/// 2, 3, 4, 5 = the precision grasps and 6 = the power grasp.
+///
+/// Figures:
+///  - Fig. 4: PCR and PGR vs the number nz of activated synergies, 5-contact precision grasp.
+///  - Fig. 5: PGR vs nz for the 3-, 4-, 5- and 6-contact grasps.
+///  - Fig. 6: PGR and Q_F vs the number of contacts for each μ of friction_grid (f_max = max_force)
+///    and each f_max of max_force_grid (μ = friction), fully actuated (S = I).
+///  - Fig. 7: power grasp; PGR fully actuated and with the first `fig7_synergies` synergies; Q_F and
+///    Q_U with A = [[1 1 0 0 0 0], [0 0 1 1 0 0], [0 0 0 0 1 1]] (one actuator per finger), vs μ and
+///    vs f_max.
+/// Every contact has the same μ, f_min and f_max. External wrench w = 0 (as in the paper and SynGrasp).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graspq/experiments/link_contacts.h"
+#include "graspq/kinematics/hand_model.h"
+#include "graspq/quality/epsilon.h"
+#include "graspq/quality/grasp.h"
+#include "graspq/quality/robustness.h"
+
+namespace graspq::experiments {
+
+/// The reference posture q_m of the paper's simulations (20 values [rad], joint order thumb q1..q4, index,
+/// middle, ring, little): the mean posture of Santello's grasp data mapped onto SynGrasp's paradigmatic
+/// hand (SynGrasp utils/qm.mat; /work/shared/docs/paradigmatic-hand.md; the `q` of the SynGrasp reference
+/// data). An input of the study, not a result.
+Eigen::VectorXd PaperReferencePosture();
+
+/// Loads a synergy matrix (nq × n) for the study from `path`:
+///  - .json / .yaml / .yml: the field `S_full` if the top level is a mapping that has it (the SynGrasp
+///    reference data), else the field `key` if given, else the top-level value (a list of rows);
+///  - any other extension: plain text, one matrix row per line, numbers separated by spaces, tabs or
+///    commas; blank lines and lines starting with '#' are skipped.
+/// Throws InputError naming the file (and line / field) if it is unreadable, ragged, has non-numbers, or
+/// has not `nq` rows.
+Eigen::MatrixXd LoadStudySynergyMatrix(const std::string& path, int nq, const std::string& key = "");
+
+/// One grasp of the study: a name and its contacts along the links.
+struct StudyGraspSpec {
+  std::string name;  ///< "precision2" … "precision5", "power6".
+  std::vector<LinkFractionContact> contacts;
+};
+
+/// The five grasps of the study in the order precision2, precision3, precision4, precision5, power6,
+/// for the fingers named `fingers` (thumb, index, middle, ring, little) whose distal link is number
+/// `distal_link` (4 for the anthropomorphic hand). Throws InputError if fingers has not 5 names.
+std::vector<StudyGraspSpec> PaperGrasps(const std::vector<std::string>& fingers = {"thumb", "index", "middle",
+                                                                                    "ring", "little"},
+                                        int distal_link = 4);
+
+/// The PCR options the study uses by default: method kBicchiCost, other fields at their defaults.
+quality::PcrOptions DefaultStudyPcrOptions();
+
+/// Options of the study. Defaults are the paper's values (μ = 0.8, f_min = 1 N, f_max = 30 N) and
+/// SynGrasp's stiffness defaults converted to SI (Ks = I N/mm = 1000 N/m, Kq = I N·mm/rad = 1e-3 N·m/rad).
+struct PaperStudyOptions {
+  double friction = 0.8;    ///< μ of Fig. 4, 5 and of the f_max sweeps.
+  double min_force = 1.0;   ///< f_min [N].
+  double max_force = 30.0;  ///< f_max [N] of Fig. 4, 5 and of the μ sweeps.
+  std::vector<double> friction_grid = {0.3, 0.5, 0.8, 1.0};   ///< μ values of Fig. 6 and 7.
+  std::vector<double> max_force_grid = {10.0, 20.0, 30.0, 40.0};  ///< f_max values of Fig. 6 and 7 [N].
+  int max_synergies = 6;    ///< nz = 1 … min(max_synergies, columns of S) in Fig. 4 and 5.
+  int fig7_synergies = 3;   ///< nz of the underactuated PGR of Fig. 7.
+  double contact_stiffness = 1000.0;  ///< Ks = k·I₃ per contact [N/m] (world x, y, z; isotropic).
+  double joint_stiffness = 1e-3;      ///< Kq = k·I [N·m/rad].
+  /// PCR method and settings (default: SynGrasp's Bicchi cost with k = 0.001 N, as the paper).
+  quality::PcrOptions pcr = DefaultStudyPcrOptions();
+  /// Q_F / Q_U conventions: ‖f‖ ≤ f_max (the paper's eq. (3)), linear cone with 8 edges; moments about
+  /// the contact centroid divided by ρ = max_i ‖p_i − c‖ (ρ is used by the PCR/PGR as well).
+  quality::ForceBound force_bound = quality::ForceBound::kMagnitude;
+  quality::ConeOptions cone;
+  std::vector<std::string> fingers = {"thumb", "index", "middle", "ring", "little"};  ///< Finger names.
+  /// Replaces the contacts of the power grasp (exactly 6; empty = PaperGrasps' default). Fig. 7's
+  /// actuation matrix then has one actuator per distinct finger, in order of first appearance.
+  std::vector<LinkFractionContact> power_contacts;
+  int distal_link = 4;  ///< Movable-link number of the distal phalanx.
+  int threads = 1;      ///< Worker threads (results do not depend on it).
+
+  /// Throws InputError naming the field: μ < 0, f_min < 0, f_max ≤ f_min, empty or non-finite grids,
+  /// max_synergies < 1, fig7_synergies < 1, stiffness ≤ 0, threads < 1, power_contacts neither empty nor
+  /// of size 6, bad PCR or cone options.
+  void Validate() const;
+};
+
+/// A PCR or PGR value and how it was obtained.
+struct RobustnessValue {
+  double value = 0.0;      ///< PCR / PGR (units: docs/robustness.md; N² for the Bicchi cost, N for exact).
+  std::string status;      ///< PcrStatusName / PgrStatusName.
+  std::string combination; ///< PGR: best contact states, one letter per contact (S sticking, L sliding, D detached).
+  long long evaluated = 0; ///< PGR: combinations whose PCR was computed.
+  double seconds = 0.0;    ///< Wall time.
+};
+
+/// An ε-measure value (Q_F or Q_U) and its status.
+struct EpsilonValue {
+  double value = 0.0;   ///< [N] (moments divided by ρ).
+  std::string status;   ///< EpsilonStatus name.
+  double seconds = 0.0; ///< Wall time.
+};
+
+/// Fig. 4 row.
+struct Fig4Row {
+  int nz = 0;
+  RobustnessValue pcr;
+  RobustnessValue pgr;
+};
+
+/// Fig. 5 row.
+struct Fig5Row {
+  std::string grasp;
+  int contacts = 0;
+  int nz = 0;
+  RobustnessValue pgr;
+};
+
+/// Fig. 6 row (fully actuated).
+struct Fig6Row {
+  std::string sweep;  ///< "friction" (f_max fixed) or "max_force" (μ fixed).
+  double friction = 0.0;
+  double max_force = 0.0;
+  int contacts = 0;
+  std::string grasp;
+  RobustnessValue pgr;
+  EpsilonValue q_f;
+};
+
+/// Fig. 7 row (power grasp).
+struct Fig7Row {
+  std::string sweep;  ///< "friction" or "max_force".
+  double friction = 0.0;
+  double max_force = 0.0;
+  RobustnessValue pgr_full;       ///< Fully actuated.
+  RobustnessValue pgr_synergies;  ///< First fig7_synergies synergies.
+  EpsilonValue q_f;
+  EpsilonValue q_u;               ///< A = one actuator per finger.
+};
+
+/// One of the paper's qualitative observations, checked on the computed data.
+struct Observation {
+  std::string id;         ///< Stable key, e.g. "zero_with_two_contacts".
+  std::string figures;    ///< Which figures it is checked on, e.g. "6".
+  std::string statement;  ///< The paper's claim, and the exact test applied.
+  bool holds = false;
+  /// The values the test looked at (and the worst case), as JSON text (an object or an array).
+  std::string numbers_json;
+};
+
+/// Everything the study computed.
+struct PaperStudyResult {
+  PaperStudyOptions options;
+  std::string synergy_source;  ///< Where S came from (free text).
+  int synergy_columns = 0;     ///< Columns of S available.
+  std::vector<StudyGraspSpec> grasps;
+  std::vector<VirtualObjectGrasp> grasp_geometry;  ///< Same order as grasps.
+  Eigen::MatrixXd actuation_fig7;  ///< The n_a × 6 A of Fig. 7 (one actuator per finger of the power grasp).
+  std::vector<Fig4Row> fig4;
+  std::vector<Fig5Row> fig5;
+  std::vector<Fig6Row> fig6;
+  std::vector<Fig7Row> fig7;
+  double seconds = 0.0;
+};
+
+/// Runs the study for `hand` at posture `posture` (q_m, nq) with synergy matrix `synergies` (nq × n,
+/// columns by importance; the activation around q_m only enters through J·S). Throws InputError on
+/// invalid options, sizes, or a hand without the fingers/links of the grasps.
+PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::VectorXd& posture,
+                               const Eigen::MatrixXd& synergies, const std::string& synergy_source,
+                               const PaperStudyOptions& options = {});
+
+/// Relative tolerance of the comparisons in CheckPaperObservations: a ≥ b holds if
+/// a ≥ b − kObservationTolerance·max(|a|, |b|) (the PCR optimisers stop at ~1e-9 relative).
+inline constexpr double kObservationTolerance = 1e-6;
+/// "Little change" from 4 to 5 contacts: |v5 − v4| ≤ kLittleChange·max(v4, v5).
+inline constexpr double kLittleChange = 0.10;
+/// "Much higher" for the power grasp: v6 ≥ kMuchHigher·v5.
+inline constexpr double kMuchHigher = 1.5;
+/// "Slightly lower" with underactuation: Q_U ≥ kSlightlyLower·Q_F and PGR_U ≥ kSlightlyLower·PGR_F.
+inline constexpr double kSlightlyLower = 0.5;
+
+/// The paper's observations checked on `result` (docs/paper-study.md lists them): quality
+/// non-decreasing in the number of contacts (Fig. 5, 6), zero with two contacts, little change from
+/// 4 to 5 contacts, much higher for the power grasp, non-decreasing in μ and f_max, PGR ≥ PCR,
+/// PGR > 0 where PCR = 0 with one synergy, non-decreasing in nz, and underactuated lower than, close
+/// to, and with the same trend as fully actuated (Fig. 7).
+std::vector<Observation> CheckPaperObservations(const PaperStudyResult& result);
+
+/// CSV text of each figure (header line, then one row per Fig*Row, numbers with 17 significant digits).
+std::string Fig4Csv(const PaperStudyResult& result);
+std::string Fig5Csv(const PaperStudyResult& result);
+std::string Fig6Csv(const PaperStudyResult& result);
+std::string Fig7Csv(const PaperStudyResult& result);
+
+/// JSON summary (text, 2-space indent): format tag, conventions, grasps (contact points and normals), the
+/// observations, and every figure's data. Layout: docs/paper-study.md.
+std::string PaperStudyJson(const PaperStudyResult& result, const std::vector<Observation>& observations);
+
+}  // namespace graspq::experiments

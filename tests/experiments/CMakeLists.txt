@@ -1,0 +1,8 @@
+# Tests of graspq::experiments (one file per header under test).
+find_package(nlohmann_json REQUIRED)
+graspq_add_test(experiments_tests
+  SOURCES
+    csv_test.cc
+    link_contacts_test.cc
+    paper_study_test.cc
+  LIBS graspq::experiments nlohmann_json::nlohmann_json)
