@@ -5,6 +5,10 @@ graspq_add_library(quality
     src/contact.cc
     src/backend.cc
     src/grasp_matrix.cc
+    src/stiffness.cc
+    src/internal_forces.cc
+    src/socp.cc
+    src/robustness.cc
     src/convex_hull.cc
     src/grasp.cc
     src/wrench_space.cc

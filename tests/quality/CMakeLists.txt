@@ -11,3 +11,14 @@ graspq_add_test(quality_tests
     explicit_epsilon_test.cc
     realizable_forces_test.cc
   LIBS graspq::quality nlohmann_json::nlohmann_json Threads::Threads)
+
+# Robustness measures (PCR, PGR, internal forces, SOCP solver). NLopt is linked here only, as an
+# independent reference solver; nlohmann_json parses the SynGrasp golden files.
+graspq_add_test(robustness_tests
+  SOURCES
+    stiffness_test.cc
+    internal_forces_test.cc
+    socp_test.cc
+    robustness_test.cc
+    golden_syngrasp_test.cc
+  LIBS graspq::quality NLopt::nlopt nlohmann_json::nlohmann_json)
