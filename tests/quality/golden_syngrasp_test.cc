@@ -163,11 +163,12 @@ TEST_P(Golden, BicchiCostPcrRefinedForOneToSixSynergies) {
       // The toolbox's optimum is at least as costly as ours (we minimise to convergence).
       EXPECT_GE(r.value, expect * (1 - 1e-9));
       // Normal / tangential magnitudes at the optimum.
-      const Eigen::MatrixXd fn = Mat(pcr["lambda_refined_normal"]);
+      const json& fn = pcr["lambda_refined_normal"];
       for (int i = 0; i < c.nc; ++i) {
         const Eigen::Vector3d f = r.force_world.segment<3>(3 * i);
         const double n = f.dot(c.contacts_mm[i].n_WC);
-        EXPECT_NEAR(n, fn(0, i), 1e-2 * std::max(1.0, std::abs(fn(0, i)))) << "nz " << nz;
+        const double e = fn[i].get<double>();
+        EXPECT_NEAR(n, e, 1e-2 * std::max(1.0, std::abs(e))) << "nz " << nz;
       }
     }
     // The exact PCR is unit-dependent only through σ_max(G_K^R) (torque scale): min margins are N.
@@ -198,8 +199,13 @@ TEST_P(Golden, PgrBruteforceCombinationsWithoutSliding) {
         if (s == 2) sliding = true;
         if (s == 1) keep.push_back(i);
       }
-      if (sliding || keep.empty()) continue;
+      if (sliding) continue;
       const double expect = quality(nz - 1, k);
+      if (keep.size() <= 2) {
+        // One or two point contacts: rank(G) < 6, rejected by the toolbox too.
+        EXPECT_EQ(expect, 0.0) << "nz " << nz << " combo " << k;
+        continue;
+      }
       RobustnessModel m = SiModel(c, nz);
       RobustnessModel sub = m;
       sub.contacts.clear();
@@ -216,7 +222,9 @@ TEST_P(Golden, PgrBruteforceCombinationsWithoutSliding) {
       const PcrResult r = ComputePcr(sub, opt);
       if (expect == 0.0) {
         EXPECT_EQ(r.status, PcrStatus::kRankDeficient) << "nz " << nz << " combo " << k;
-      } else if (expect < 1e-9) {
+      } else if (expect < 2e-6) {
+        // 1/cost < 2k² = 2e-6: some constraint sits in the penalty branch (σ ≥ −k) at the toolbox's
+        // optimum, i.e. no strictly feasible force (unrefined fminsearch values, not the 1e-9 rule).
         EXPECT_EQ(r.value, 0.0) << "nz " << nz << " combo " << k;
       } else {
         EXPECT_GE(r.value, expect * (1 - 1e-6)) << "nz " << nz << " combo " << k;
