@@ -1,6 +1,7 @@
 #include "graspq/quality/socp.h"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
 
 #include <Eigen/Cholesky>
@@ -102,6 +103,10 @@ SocpResult SolveSocp(const SocpProblem& problem, const Eigen::Ref<const Eigen::V
   Eigen::VectorXd grad(n), dx(n), dz(rows), znew(rows);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(n);
 
+  int max_dim = 1;
+  for (int d : dims) max_dim = std::max(max_dim, d);
+  Eigen::VectorXd qz_buf(max_dim);
+  Eigen::RowVectorXd qzA(n);
   auto barrier_derivatives = [&](const Eigen::VectorXd& zz) {
     int off = 0;
     for (int d : dims) {
@@ -116,12 +121,12 @@ SocpResult SolveSocp(const SocpProblem& problem, const Eigen::Ref<const Eigen::V
         gz[off] = -2.0 * u / s;
         gz.segment(off + 1, d - 1) = 2.0 * v / s;
         // H_z = −2Q/s + 4 (Qz)(Qz)ᵀ/s², Q = diag(1, −I).
-        Eigen::VectorXd qz(d);
+        auto qz = qz_buf.head(d);
         qz[0] = u;
         qz.tail(d - 1) = -v;
         const auto Ab = A.middleRows(off, d);
-        const Eigen::RowVectorXd qzA = qz.transpose() * Ab;
-        WA.middleRows(off, d) = (4.0 / (s * s)) * qz * qzA;
+        qzA.noalias() = qz.transpose() * Ab;
+        WA.middleRows(off, d).noalias() = (4.0 / (s * s)) * qz * qzA;
         WA.row(off) -= (2.0 / s) * Ab.row(0);
         WA.middleRows(off + 1, d - 1) += (2.0 / s) * Ab.middleRows(1, d - 1);
       }
