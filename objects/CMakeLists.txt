@@ -19,3 +19,7 @@ graspq_add_library(objects
 add_executable(graspq_generate_objects tools/generate_objects.cc)
 target_link_libraries(graspq_generate_objects PRIVATE graspq_objects)
 graspq_warnings(graspq_generate_objects)
+
+# GCC 12 reports a -Wmaybe-uninitialized false positive inside CGAL's Epic_converter.h (std::pair of a
+# default-constructed Ray_3) when cgal_boolean.cc is optimised with sanitizers; it is not in our code.
+set_source_files_properties(src/cgal_boolean.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
