@@ -1,5 +1,6 @@
 #include "io/robustness_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -277,6 +278,50 @@ json InternalForcesToJson(const quality::InternalForceBasis& b) {
   j["threshold"] = b.threshold;
   j["components"] = "world x, y, z per contact, contact-major; orthonormal columns";
   return j;
+}
+
+void AddRobustnessOptions(CLI::App& cmd, RobustnessCliOptions* o) {
+  cmd.add_option("--pcr-method", o->pcr_method,
+                 "PCR method: exact (eq. 18, default) or bicchi_cost (SynGrasp); overrides pcr_method")
+      ->check(CLI::IsMember({"exact", "bicchi_cost"}));
+  cmd.add_option("--pgr-max-evaluations", o->pgr_max_evaluations,
+                 "PGR budget: at most N combination PCRs (0 = no limit; overrides pgr_budget)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--pgr-time-limit", o->pgr_time_limit_s,
+                 "PGR budget in seconds (0 = no limit; overrides pgr_budget)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--pgr-threads", o->threads, "Threads for the PGR search (result is the same)")
+      ->check(CLI::PositiveNumber);
+  cmd.add_flag("--no-pgr", o->no_pgr, "Skip the PGR search (PCR and internal forces only)");
+}
+
+json AddRobustnessMeasures(const json& doc, const std::string& source,
+                           const std::vector<quality::Contact>& contacts,
+                           const Eigen::Vector3d& reference_point, double torque_scale,
+                           double length_to_m, const RobustnessCliOptions& cli, json* measures) {
+  if (!doc.is_object() || !doc.contains("hand_jacobian")) return json();
+  const int nc = static_cast<int>(contacts.size());
+  const RobustnessInput in = ParseRobustnessFields(doc, source, nc, length_to_m);
+  const quality::RobustnessModel model =
+      MakeRobustnessModel(contacts, reference_point, torque_scale, in, source);
+  quality::PgrOptions pgr;
+  if (in.pcr_method) pgr.pcr.method = *in.pcr_method;
+  if (!cli.pcr_method.empty()) pgr.pcr.method = quality::ParsePcrMethod(cli.pcr_method, "--pcr-method");
+  if (in.bicchi_k) pgr.pcr.bicchi_k = *in.bicchi_k;
+  if (in.pgr_max_evaluations) pgr.max_evaluations = *in.pgr_max_evaluations;
+  if (in.pgr_time_limit_s) pgr.time_limit_seconds = *in.pgr_time_limit_s;
+  if (cli.pgr_max_evaluations >= 0) pgr.max_evaluations = cli.pgr_max_evaluations;
+  if (cli.pgr_time_limit_s >= 0.0) pgr.time_limit_seconds = cli.pgr_time_limit_s;
+  pgr.threads = std::max(1, cli.threads);
+  const quality::PcrResult pcr = quality::ComputePcr(model, pgr.pcr);
+  (*measures)["PCR"] = PcrToJson(pcr, pgr.pcr, torque_scale);
+  if (!cli.no_pgr) {
+    (*measures)["PGR"] = PgrToJson(quality::ComputePgr(model, pgr), pgr, torque_scale);
+  }
+  json forces = InternalForcesToJson(quality::ComputeInternalForces(model, pgr.pcr.internal_forces));
+  forces["activated_synergies"] = model.ActiveSynergyCount();
+  forces["fully_actuated"] = model.synergies.size() == 0;
+  return forces;
 }
 
 std::string RobustnessTable(const quality::PcrResult& pcr, const quality::PgrResult* pgr,

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "graspq/quality/robustness.h"
@@ -74,6 +75,29 @@ nlohmann::json PgrToJson(const quality::PgrResult& result, const quality::PgrOpt
 /// {"dimension": d, "basis_world": 3·nc rows of d numbers (world components, contact-major),
 ///  "rank_grasp_matrix", "singular_values", "threshold"}.
 nlohmann::json InternalForcesToJson(const quality::InternalForceBasis& basis);
+
+/// Command-line overrides of the robustness settings (`graspq score`).
+struct RobustnessCliOptions {
+  std::string pcr_method;                 ///< "" (file, else exact) | exact | bicchi_cost.
+  std::int64_t pgr_max_evaluations = -1;  ///< < 0: the file's pgr_budget, else no limit.
+  double pgr_time_limit_s = -1.0;         ///< < 0: the file's pgr_budget, else no limit.
+  int threads = 1;                        ///< PGR worker threads.
+  bool no_pgr = false;                    ///< Skip the PGR search.
+};
+
+/// Adds --pcr-method, --pgr-max-evaluations, --pgr-time-limit, --pgr-threads and --no-pgr to `cmd`.
+void AddRobustnessOptions(CLI::App& cmd, RobustnessCliOptions* options);
+
+/// When `doc` gives "hand_jacobian": parses the robustness fields (see the file comment), computes
+/// PCR, PGR and E, adds "PCR" and "PGR" to `*measures` and returns the "internal_forces" object.
+/// Returns a null JSON value when the document has no hand_jacobian. `contacts` are the parsed
+/// contacts (SI), `reference_point` / `torque_scale` the resolved conventions of the grasp (the same c
+/// and ρ as Q_ε), `length_to_m` the file's length unit. Throws InputError naming `source` and the field.
+nlohmann::json AddRobustnessMeasures(const nlohmann::json& doc, const std::string& source,
+                                     const std::vector<quality::Contact>& contacts,
+                                     const Eigen::Vector3d& reference_point, double torque_scale,
+                                     double length_to_m, const RobustnessCliOptions& cli,
+                                     nlohmann::json* measures);
 
 /// A few human-readable lines (for `--format table`).
 std::string RobustnessTable(const quality::PcrResult& pcr, const quality::PgrResult* pgr,
