@@ -98,6 +98,7 @@ std::vector<HandContact> ExtractContacts(const kinematics::HandModel& hand, cons
   };
   for (int l = 0; l < static_cast<int>(hand.links.size()); ++l) {
     if (!scene.HasGeometry(l)) continue;
+    if (!scene.MaybeWithin(l, X[static_cast<std::size_t>(l)], options.contact_tolerance)) continue;
     const LinkObjectProximity prox = scene.ObjectProximity(l, X[static_cast<std::size_t>(l)]);
     ++st.collision_checks;
     if (!(prox.distance <= options.contact_tolerance)) continue;

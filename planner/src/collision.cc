@@ -302,6 +302,14 @@ LinkObjectProximity CollisionScene::ObjectProximity(int link, const Eigen::Isome
   return best;
 }
 
+bool CollisionScene::MaybeWithin(int link, const Eigen::Isometry3d& X_WL, double distance) const {
+  for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+    const double r = s.radius + distance;
+    if (SquaredDistanceToBox(impl_->object_box_W, X_WL * s.p_L) <= r * r) return true;
+  }
+  return false;
+}
+
 const std::vector<Eigen::Vector3d>& CollisionScene::Probes(int link) const {
   return impl_->probes[static_cast<std::size_t>(link)];
 }

@@ -84,6 +84,9 @@ class CollisionScene {
   /// Distance from link `link` at X_WL to the object with the nearest points (FCL distance over the
   /// link's shapes; 0 and unspecified points when intersecting). Precondition: HasGeometry(link).
   LinkObjectProximity ObjectProximity(int link, const Eigen::Isometry3d& X_WL) const;
+  /// Broad phase: false if link `link` at X_WL is certainly farther than `distance` [m] from the object
+  /// (bounding spheres of its shapes vs the object's bounding box); true means "maybe".
+  bool MaybeWithin(int link, const Eigen::Isometry3d& X_WL, double distance) const;
   /// Probe points of link `link` in its own frame L [m] (empty without geometry).
   const std::vector<Eigen::Vector3d>& Probes(int link) const;
   /// The object pose given at construction.
