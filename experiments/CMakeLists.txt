@@ -2,8 +2,11 @@
 # ranking of candidate grasps, and the actuation-scheme benchmark. Depends on everything below it.
 graspq_add_library(experiments
   SOURCES
+    src/actuation_benchmark.cc
     src/csv.cc
+    src/hand_candidates.cc
     src/link_contacts.cc
+    src/object_spec.cc
     src/paper_study.cc
     src/resources.cc
   PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects graspq::planner
@@ -13,5 +16,5 @@ graspq_add_library(experiments
 # Where bundled data and scripts are found from a build tree and from an installed prefix (resources.h).
 target_compile_definitions(graspq_experiments PRIVATE
   GRASPQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRASPQ_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_study.gp
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_study.gp ${PROJECT_SOURCE_DIR}/scripts/plot_actuation.gp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/graspq/scripts)
