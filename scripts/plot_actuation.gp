@@ -17,6 +17,8 @@ unset key
 set xtics rotate by -30 font ",9" nomirror
 png_term = (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) ? "pngcairo" : "png"
 f = dir . "/summary.csv"
+stats f every ::1 using 3 nooutput
+set xrange [-0.6:STATS_records - 0.4]
 
 do for [ext in "png svg"] {
   if (ext eq "png") { eval("set terminal " . png_term . " size 1000,720 font 'sans,11'") } else { set terminal svg size 1000,720 font "sans,11" }

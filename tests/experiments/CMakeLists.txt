@@ -2,7 +2,9 @@
 find_package(nlohmann_json REQUIRED)
 graspq_add_test(experiments_tests
   SOURCES
+    actuation_benchmark_test.cc
     csv_test.cc
+    hand_candidates_test.cc
     link_contacts_test.cc
     paper_study_test.cc
   LIBS graspq::experiments nlohmann_json::nlohmann_json)
