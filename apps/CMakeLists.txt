@@ -2,6 +2,7 @@
 # tests can call them directly; main.cc only dispatches.
 add_library(graspq_app STATIC
   io/output.cc
+  io/grasp_json.cc
   io/robustness_json.cc
   commands/format.cc
   commands/score.cc

@@ -18,3 +18,10 @@ graspq_add_test(object_cli_tests
     object_cli_test.cc
   LIBS graspq_app)
 add_dependencies(object_cli_tests graspq_cli)
+
+# `graspq score` and the grasp JSON format (quality-core issue): its own target, like the others.
+graspq_add_test(score_cli_tests
+  SOURCES
+    score_test.cc
+  LIBS graspq_app)
+add_dependencies(score_cli_tests graspq_cli)

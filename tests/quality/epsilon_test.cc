@@ -426,19 +426,20 @@ TEST(ComputeEpsilon, NotForceClosureCertificatesAreValid) {
 // contacts as data/grasps/fig1_three_contacts.json.
 Grasp Fig1Grasp() {
   Grasp g;
-  auto add = [&](Eigen::Vector3d p, Eigen::Vector3d n, const char* finger, const char* link) {
+  auto add = [&](Eigen::Vector3d p, Eigen::Vector3d n, double fmax, const char* finger,
+                 const char* link) {
     Contact c;
     c.p_WC = p;
     c.n_WC = n;
-    c.friction = 0.5;
-    c.max_force = 10.0;
+    c.friction = 0.6;
+    c.max_force = fmax;
     c.finger = finger;
     c.link = link;
     g.contacts.push_back(c);
   };
-  add({0.0, -0.03, 0.0}, {0.0, 1.0, 0.0}, "thumb", "thumb_distal");
-  add({0.015, 0.0259808, -0.012}, {-0.5, -0.866025, 0.0}, "finger", "proximal");
-  add({-0.015, 0.0259808, 0.012}, {0.5, -0.866025, 0.0}, "finger", "distal");
+  add({0.0, -0.03, 0.0}, {0.0, 1.0, 0.0}, 20.0, "thumb", "thumb_distal");
+  add({0.015, 0.0259808, -0.015}, {-0.5, -0.866025, 0.0}, 10.0, "finger", "proximal");
+  add({-0.015, 0.0259808, 0.015}, {0.5, -0.866025, 0.0}, 10.0, "finger", "distal");
   return g;
 }
 
@@ -456,9 +457,10 @@ TEST(ComputeEpsilon, Fig1ActuationOrdersTheMeasures) {
     A << 1, 0, 0, 0, 1, 1;
     g.actuation = A;
     const double qu = Q(g, WrenchSpace::kU);
+    // Strict, with margin: sharing one bound between the phalanges costs the finger half its force.
     EXPECT_GT(qs, 0.0);
-    EXPECT_LT(qs, qu);
-    EXPECT_LT(qu, qf);
+    EXPECT_LT(qs, 0.9 * qu);
+    EXPECT_LT(qu, 0.9 * qf);
   }
 }
 
