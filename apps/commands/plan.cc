@@ -17,6 +17,7 @@
 #include "graspq/objects/object_model.h"
 #include "graspq/objects/primitives.h"
 #include "graspq/planner/planner.h"
+#include "io/grasp_json.h"
 #include "io/output.h"
 
 namespace graspq::app {
@@ -94,52 +95,26 @@ const char* ContactModelName(quality::ContactModel m) {
   return m == quality::ContactModel::kSoftFinger ? "soft_finger" : "hard_finger";
 }
 
-/// The contact-set part of a grasp: everything `graspq score` reads (contacts, conventions, actuation) and
-/// the robustness fields (hand Jacobian, stiffness, synergies, PGR budget).
+/// The grasp document that `graspq score` reads (docs/formats/grasp.md): the contact set with its
+/// conventions and actuation (apps/io/grasp_json.h's serialiser), plus the hand Jacobian and the robustness
+/// fields (apps/io/robustness_json.h) with the PGR budget the planner used.
 nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::ScoringOptions& o) {
-  const quality::Grasp& g = m.grasp;
-  nlohmann::json contacts = nlohmann::json::array();
-  for (std::size_t j = 0; j < g.contacts.size(); ++j) {
-    const quality::Contact& c = g.contacts[j];
-    contacts.push_back({{"position", Vec3(c.p_WC)},
-                        {"normal", Vec3(c.n_WC)},
-                        {"friction", c.friction},
-                        {"max_force", c.max_force},
-                        {"model", ContactModelName(c.model)},
-                        {"torsional_friction", c.torsional_friction},
-                        {"finger", c.finger},
-                        {"link", c.link},
-                        {"actuator", m.contact_actuators[j]}});
-  }
-  nlohmann::json j = {
-      {"units", {{"length", "m"}, {"force", "N"}}},
-      {"contacts", contacts},
-      {"reference_point", Vec3(*g.reference_point)},
-      {"torque_radius", *g.torque_radius},
-      {"force_bound", quality::ToString(g.force_bound)},
-      {"cone", {{"model", quality::ToString(g.cone.model)}, {"edges", g.cone.edges}}},
-      {"actuation", Rows(*g.actuation)},
-      {"actuation_rows", m.actuator_labels},
-      {"hand_jacobian", Rows(m.hand_jacobian)},
-      {"synergies", Rows(m.robustness.synergies)},
-      {"joint_stiffness", Vec(m.robustness.joint_stiffness.diagonal())},
-      {"contact_stiffness",
-       {{"tangential", m.robustness.contact_stiffness.tangential}, {"normal", m.robustness.contact_stiffness.normal}}},
-      {"min_force", m.robustness.min_force},
-      {"pcr_method", quality::PcrMethodName(o.pcr.method)},
-      {"pgr_budget", {{"max_evaluations", o.pgr_max_evaluations}}}};
+  nlohmann::json j = GraspToJson(m.grasp);
+  j["hand_jacobian"] = Rows(m.hand_jacobian);
+  j["synergies"] = Rows(m.robustness.synergies);
+  j["joint_stiffness"] = Vec(m.robustness.joint_stiffness.diagonal());
+  j["contact_stiffness"] = {{"tangential", m.robustness.contact_stiffness.tangential},
+                            {"normal", m.robustness.contact_stiffness.normal}};
+  j["min_force"] = m.robustness.min_force;
+  j["pcr_method"] = quality::PcrMethodName(o.pcr.method);
+  j["pgr_budget"] = {{"max_evaluations", o.pgr_max_evaluations}};
   return j;
 }
 
 nlohmann::json EpsilonJson(const quality::EpsilonResult& r) {
-  return {{"value", r.value},
-          {"lower", r.lower},
-          {"upper", r.upper},
-          {"status", quality::ToString(r.status)},
-          {"force_closure", r.status == quality::EpsilonStatus::kForceClosure},
-          {"space", quality::ToString(r.space)},
-          {"units", "N (moments divided by the torque radius)"},
-          {"support_queries", r.support_queries}};
+  nlohmann::json j = QualityResultToJson(r);  // the same form as `graspq score`
+  j["force_closure"] = r.status == quality::EpsilonStatus::kForceClosure;
+  return j;
 }
 
 nlohmann::json MeasuresJson(const planner::GraspMeasures& m) {
@@ -190,7 +165,7 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
     const Eigen::Quaterniond q(X.linear());
     path.push_back({X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()});
   }
-  nlohmann::json j = ScoreableGraspJson(g.model, in.options.scoring);
+  nlohmann::json j;
   j["rank"] = g.rank;
   j["objective"] = planner::ObjectiveName(in.options.objective);
   j["score"] = g.score;
@@ -213,7 +188,10 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
                    {"iterations", g.approach.iterations},
                    {"seconds", g.approach.seconds},
                    {"path_xyz_wxyz", path}};
+  j["actuation_rows"] = g.model.actuator_labels;
   j["timings_s"] = {{"quality", g.times.quality}};
+  // Feed this to `graspq score` (e.g. jq '.grasps[0].grasp' plan.json | graspq score -).
+  j["grasp"] = ScoreableGraspJson(g.model, in.options.scoring);
   return j;
 }
 
@@ -345,7 +323,7 @@ std::string PlanResultTable(const nlohmann::json& doc) {
     t << std::setw(5) << g["rank"].get<int>() << std::setprecision(4) << std::setw(10) << g["score"].get<double>()
       << std::setw(9) << m["Q_S"]["value"].get<double>() << std::setw(9) << m["Q_F"]["value"].get<double>()
       << std::setw(9) << m["Q_U"]["value"].get<double>() << std::setw(6)
-      << (g["force_closure"].get<bool>() ? "yes" : "no") << std::setw(10) << g["contacts"].size() << "  "
+      << (g["force_closure"].get<bool>() ? "yes" : "no") << std::setw(10) << g["hand_contacts"].size() << "  "
       << std::left << std::setw(18) << g["approach"]["status"].get<std::string>() << std::right
       << std::setprecision(3) << "  (" << p[0].get<double>() << ", " << p[1].get<double>() << ", "
       << p[2].get<double>() << ")\n";

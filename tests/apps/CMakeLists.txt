@@ -25,3 +25,10 @@ graspq_add_test(score_cli_tests
     score_test.cc
   LIBS graspq_app)
 add_dependencies(score_cli_tests graspq_cli)
+
+# `graspq plan` (planner issue): its own target, like the hand and object commands.
+graspq_add_test(plan_cli_tests
+  SOURCES
+    plan_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(plan_cli_tests graspq_cli)

@@ -1,0 +1,129 @@
+// End-to-end runs of `graspq plan`: output format, re-scoring with `graspq score`, errors, determinism.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace graspq {
+namespace {
+
+using graspq::testing::RunCli;
+using json = nlohmann::json;
+
+std::string Hand(const std::string& name) {
+  return std::string("--hand '") + GRASPQ_DATA_DIR + "/hands/" + name + "/" + name + ".urdf'";
+}
+
+const std::string kJawOnBox =
+    "plan " + Hand("parallel_jaw") + " --object box:0.06x0.04x0.08 --samples 300 --grasps 2 --seed 1";
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(PlanCli, WritesGraspsThatGraspqScoreReproduces) {
+  const std::string out = ::testing::TempDir() + "plan_cli_out.json";
+  const auto r = RunCli(kJawOnBox + " --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "no progress bar when stderr is not a terminal: " << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(json::parse(Slurp(out)), doc);  // --out holds the same document
+  EXPECT_EQ(doc["command"], "plan");
+  EXPECT_EQ(doc["status"], "success");
+  ASSERT_EQ(doc["grasps"].size(), 2u);
+  const json& summary = doc["summary"];
+  EXPECT_EQ(summary["samples"], 300);
+  EXPECT_EQ(summary["seed"], 1);
+  EXPECT_TRUE(summary["rejections"].is_object());
+  EXPECT_GT(summary["evaluations_per_second"].get<double>(), 0.0);
+  EXPECT_TRUE(summary["versions"].contains("ompl"));
+  for (const json& g : doc["grasps"]) {
+    for (const char* field : {"wrist_pose", "pregrasp_pose", "joint_values", "activation", "hand_contacts",
+                              "measures", "approach", "grasp", "force_closure", "score"}) {
+      EXPECT_TRUE(g.contains(field)) << field;
+    }
+    EXPECT_TRUE(g["force_closure"].get<bool>());
+    for (const json& c : g["hand_contacts"]) {
+      for (const char* field : {"point", "normal", "link", "actuator"}) EXPECT_TRUE(c.contains(field)) << field;
+    }
+    // Feed the grasp back to `graspq score`: the same numbers.
+    const std::string grasp_file = ::testing::TempDir() + "plan_cli_grasp.json";
+    std::ofstream(grasp_file) << g["grasp"].dump();
+    const auto s = RunCli("score '" + grasp_file + "'");
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const json scored = json::parse(s.out);
+    for (const char* m : {"Q_S", "Q_F", "Q_U"}) {
+      ASSERT_TRUE(scored["measures"].contains(m)) << m;
+      EXPECT_EQ(scored["measures"][m]["value"].get<double>(), g["measures"][m]["value"].get<double>()) << m;
+      EXPECT_EQ(scored["measures"][m]["status"], g["measures"][m]["status"]) << m;
+    }
+    for (const char* m : {"PCR", "PGR"}) {
+      if (scored["measures"].contains(m) && g["measures"].contains(m)) {
+        EXPECT_EQ(scored["measures"][m]["value"].get<double>(), g["measures"][m]["value"].get<double>()) << m;
+      }
+    }
+  }
+}
+
+TEST(PlanCli, SameSeedSameGraspsWhateverTheThreads) {
+  const auto a = RunCli(kJawOnBox + " --threads 1");
+  const auto b = RunCli(kJawOnBox + " --threads 2");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  json ga = json::parse(a.out)["grasps"], gb = json::parse(b.out)["grasps"];
+  for (json* g : {&ga, &gb}) {
+    for (json& x : *g) {
+      x.erase("timings_s");
+      x["approach"].erase("seconds");
+      for (auto& [name, m] : x["measures"].items()) m.erase("seconds");
+    }
+  }
+  EXPECT_EQ(ga, gb);
+}
+
+TEST(PlanCli, NoForceClosureIsReportedWithStatisticsAndExitZero) {
+  const auto r = RunCli("plan " + Hand("parallel_jaw") + " --object sphere:0.1 --samples 64 --no-approach");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["status"], "no_grasp_found");
+  EXPECT_TRUE(doc["grasps"].empty());
+  EXPECT_NE(doc["message"].get<std::string>().find("no grasp"), std::string::npos);
+  EXPECT_EQ(doc["summary"]["samples"], 64);
+  EXPECT_FALSE(doc["summary"]["rejections"].empty());
+}
+
+TEST(PlanCli, TableFormatListsTheGrasps) {
+  const auto r = RunCli(kJawOnBox + " --format table");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("rank"), std::string::npos);
+  EXPECT_NE(r.out.find("Q_U"), std::string::npos);
+  EXPECT_NE(r.out.find("status: success"), std::string::npos);
+}
+
+TEST(PlanCli, BadInputGivesClearErrorsAndExitTwo) {
+  auto r = RunCli("plan --hand /nonexistent.urdf --object sphere:0.04");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent.urdf"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  r = RunCli("plan " + Hand("parallel_jaw") + " --object teapot");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("teapot"), std::string::npos) << r.err;
+  r = RunCli("plan " + Hand("parallel_jaw") + " --object box:0.06x0.04");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("box needs 3"), std::string::npos) << r.err;
+  r = RunCli("plan " + Hand("parallel_jaw") + " --object sphere:0.04 --objective best");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunCli("plan " + Hand("parallel_jaw") + " --object sphere:0.04 --samples 0");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunCli("plan " + Hand("parallel_jaw") + " --object sphere:0.04 --preshape nosuchbasis");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nosuchbasis"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace graspq
