@@ -10,6 +10,7 @@ add_library(graspq_app STATIC
   commands/hand.cc
   commands/study.cc
   commands/compare_actuation.cc
+  commands/rank.cc
   commands/plan.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   graspq::app::RegisterObjectCommand(app, &selected);
   graspq::app::RegisterHandCommand(app, &selected);
   graspq::app::RegisterStudyCommand(app, &selected);
+  graspq::app::RegisterRankCommand(app, &selected);
   graspq::app::RegisterCompareActuationCommand(app, &selected);
   graspq::app::RegisterPlanCommand(app, &selected);
   // @register-more

@@ -32,3 +32,12 @@ graspq_add_test(plan_cli_tests
     plan_cli_test.cc
   LIBS graspq_app)
 add_dependencies(plan_cli_tests graspq_cli)
+
+# `graspq rank`, `graspq compare-actuation`, `graspq study paper` (experiments issue): their own target.
+graspq_add_test(experiments_cli_tests
+  SOURCES
+    rank_cli_test.cc
+    compare_actuation_cli_test.cc
+    study_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(experiments_cli_tests graspq_cli)

@@ -1,0 +1,91 @@
+// `graspq study paper`: writes one CSV and one plot (PNG + SVG) per figure and a JSON summary whose
+// observations match the CSVs; bad input is exit 2.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace graspq::testing {
+namespace {
+
+using nlohmann::json;
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+std::size_t Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+TEST(StudyCli, WritesEveryFigureAndTheSummary) {
+  const std::string dir = ::testing::TempDir() + "study_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const CliResult r = RunCli("study paper --out " + Quote(dir) + " --mu-grid 0.5,1 --fmax-grid 20,40 --max-synergies 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["format"], "graspq.study.paper");
+  std::ifstream in(dir + "/summary.json");
+  EXPECT_EQ(json::parse(in), doc);
+  EXPECT_EQ(Lines(dir + "/fig4.csv"), 1u + 2u);           // nz = 1, 2
+  EXPECT_EQ(Lines(dir + "/fig5.csv"), 1u + 4u * 2u);      // 4 grasps x 2 nz
+  EXPECT_EQ(Lines(dir + "/fig6.csv"), 1u + 4u * 5u);      // (2 mu + 2 f_max) x 5 grasps
+  EXPECT_EQ(Lines(dir + "/fig7.csv"), 1u + 4u);
+  for (int f = 4; f <= 7; ++f) {
+    for (const char* ext : {"png", "svg"}) {
+      const std::string p = dir + "/fig" + std::to_string(f) + "." + ext;
+      ASSERT_TRUE(std::filesystem::exists(p)) << p << "\n" << doc["plots"].dump();
+      EXPECT_GT(std::filesystem::file_size(p), 1000u) << p;
+    }
+  }
+  EXPECT_TRUE(doc["plots"]["made"].get<bool>());
+  // Every observation is reported with its numbers; the ones that hold on the full study (tests/experiments)
+  // also hold on this reduced grid.
+  std::map<std::string, bool> holds;
+  for (const auto& o : doc["observations"]) {
+    EXPECT_FALSE(o["statement"].get<std::string>().empty());
+    EXPECT_TRUE(o.contains("numbers"));
+    holds[o["id"]] = o["holds"];
+  }
+  EXPECT_EQ(holds.size(), 13u);
+  for (const char* id : {"zero_with_two_contacts", "nondecreasing_in_friction", "nondecreasing_in_max_force", "pgr_ge_pcr",
+                         "pgr_positive_where_pcr_zero", "underactuated_lower", "underactuated_same_trend"}) {
+    EXPECT_TRUE(holds.at(id)) << id;
+  }
+}
+
+TEST(StudyCli, SantelloSynergiesFromTheReferenceData) {
+  const std::string dir = ::testing::TempDir() + "study_santello_" + std::to_string(::getpid());
+  const CliResult r = RunCli("study paper --out " + Quote(dir) + " --synergies " +
+                             Quote(std::string(GRASPQ_GOLDEN_DIR) + "/syngrasp/precision5_ftip.json") +
+                             " --mu-grid 0.8 --fmax-grid 30 --max-synergies 1 --fig7-synergies 1 --no-plots --format table");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("synergies: file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pgr_positive_where_pcr_zero"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/fig4.png"));
+}
+
+TEST(StudyCli, BadInputIsExitTwo) {
+  const std::string dir = ::testing::TempDir() + "study_bad";
+  const CliResult a = RunCli("study paper");
+  EXPECT_EQ(a.exit_code, 2);
+  const CliResult b = RunCli("study paper --out " + Quote(dir) + " --synergies /nonexistent/S.txt");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("/nonexistent/S.txt"), std::string::npos) << b.err;
+  const CliResult c = RunCli("study paper --out " + Quote(dir) + " --power-contacts thumb:4");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("is not finger:link:alpha"), std::string::npos) << c.err;
+  const CliResult d = RunCli("study paper --out " + Quote(dir) + " --pcr-method magic");
+  EXPECT_EQ(d.exit_code, 2);
+  const CliResult e = RunCli("study frobnicate --out " + Quote(dir));
+  EXPECT_EQ(e.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace graspq::testing
