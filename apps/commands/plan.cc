@@ -283,6 +283,7 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
         {"refined", s.refined},
         {"refine_improved", s.refine_improved},
         {"refine_evaluations", s.refine_evaluations},
+        {"refine_time_limited", s.refine_time_limited},
         {"evaluations_per_second", s.evaluations_per_second},
         {"collision_checks", s.collision_checks},
         {"seed", s.seed},

@@ -1,6 +1,7 @@
 #include "graspq/planner/planner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -439,6 +440,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
     std::vector<std::optional<Entry>> refined(chosen.size());
     std::vector<RefineResult> runs(chosen.size());
     std::vector<PhaseTimes> refine_times(chosen.size());
+    std::atomic<bool> refine_cut{false};
     ParallelFor(chosen.size(), threads, [&](std::size_t i, int) {
       const Entry& base = pool[chosen[i]];
       const int n = 6 + nz;
@@ -461,6 +463,11 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
       Entry best_entry;
       double best_score = base.score;
       auto f = [&](const Eigen::VectorXd& x) {
+        // Past the time limit the remaining evaluations are skipped (the run is then not reproducible).
+        if (Since(t_start) > o.time_limit) {
+          refine_cut = true;
+          return 0.0;
+        }
         CandidateEvaluation e = ctx.Evaluate(Perturb(base.sample, x), 0.0);
         const GraspSample s = e.sample;
         times += e.times;
@@ -478,6 +485,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
       runs[i] = MaximizeInBox(f, Eigen::VectorXd::Zero(n), lower, upper, step, o.refinement.nlopt);
       if (best_entry.refined) refined[i] = std::move(best_entry);
     });
+    sum.refine_time_limited = refine_cut.load();
     for (std::size_t i = 0; i < chosen.size(); ++i) {
       ++sum.refined;
       sum.refine_evaluations += static_cast<std::uint64_t>(runs[i].evaluations);

@@ -11,6 +11,8 @@
 /// the number of batches evaluated: it does not depend on the thread count. When the sample budget ends
 /// the search, it is fully reproducible; when the time limit ends it, the number of batches is whatever
 /// fitted in the time (reported), and a rerun with `max_samples` = that count reproduces the result.
+/// The sampling phase ends at 80 % of the time limit when refinement is on; refinement evaluations past the
+/// time limit are skipped (summary.refine_time_limited). Measures and approach checks run after that.
 
 #include <cstdint>
 #include <functional>
@@ -139,6 +141,7 @@ struct PlanSummary {
   int refined = 0;                   ///< Candidates refined.
   int refine_improved = 0;           ///< Of which NLopt improved.
   std::uint64_t refine_evaluations = 0;  ///< Objective evaluations made by NLopt.
+  bool refine_time_limited = false;  ///< The time limit cut the refinement short (not reproducible then).
   double sampling_seconds = 0;       ///< Wall time of the sampling phase.
   double refine_seconds = 0;         ///< Wall time of the refinement.
   double measures_seconds = 0;       ///< Wall time of the final measures.
