@@ -535,6 +535,11 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
   const std::string text = doc.dump(2) + "\n";
   const std::string json_path = !a.out_json.empty() ? a.out_json : (a.out_prefix.empty() ? "" : a.out_prefix + ".json");
   const std::string csv_path = !a.out_csv.empty() ? a.out_csv : (a.out_prefix.empty() ? "" : a.out_prefix + ".csv");
+  for (const std::string& out : {json_path, csv_path}) {
+    std::error_code ec;
+    GRASPQ_THROW_UNLESS(out.empty() || a.candidates == "-" || !std::filesystem::equivalent(out, a.candidates, ec),
+                        "output file '", out, "' is the candidates file itself; choose another --out");
+  }
   if (!json_path.empty()) WriteFileAtomically(json_path, text);
   if (!csv_path.empty()) WriteFileAtomically(csv_path, csv);
   if (a.format == OutputFormat::kJson) {
