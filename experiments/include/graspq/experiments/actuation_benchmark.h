@@ -39,7 +39,7 @@ const char* SchemeKindName(SchemeKind kind);
 
 /// One input of a custom scheme.
 struct SchemeInput {
-  std::string name;
+  std::string name;                    ///< Actuator name in outputs.
   Eigen::VectorXd ratios;              ///< nq transmission ratios (q̇ = ratios · u̇).
   std::optional<double> closing_sign;  ///< +1, −1 or 0; default: projection on the hand's closing motion.
   bool adaptive = true;                ///< Adaptive transmission (see kinematics::Actuator).
@@ -89,9 +89,9 @@ struct BenchmarkOptions {
 
 /// One (scheme, object) run: one row of runs.csv.
 struct RunRecord {
-  std::string scheme;
-  std::string object;
-  std::uint64_t seed = 0;
+  std::string scheme;      ///< ActuationScheme::name.
+  std::string object;      ///< Object label (ObjectLabel).
+  std::uint64_t seed = 0;  ///< Planner seed.
   int inputs = 0;                  ///< Actuation inputs of the scheme.
   std::string status;              ///< planner::PlanStatusName.
   int grasps = 0;                  ///< Grasps returned.
@@ -122,8 +122,8 @@ std::vector<RunRecord> ParseRunsCsv(const std::string& text, const std::string& 
 
 /// Five-number summary of a sample (NaN entries ignored; all NaN when nothing is left).
 struct Quartiles {
-  int n = 0;
-  double min = 0, q1 = 0, median = 0, q3 = 0, max = 0;
+  int n = 0;  ///< Values summarised.
+  double min = 0, q1 = 0, median = 0, q3 = 0, max = 0;  ///< Five-number summary.
 };
 
 /// Quartiles by linear interpolation between order statistics (type 7, as R and numpy's default).
@@ -131,10 +131,10 @@ Quartiles ComputeQuartiles(std::vector<double> values);
 
 /// Per-scheme summary over its objects.
 struct SchemeSummary {
-  std::string scheme;
-  int inputs = 0;
-  int runs = 0;
-  Quartiles best_q_u, best_pgr, force_closure_rate, seconds;
+  std::string scheme;  ///< Scheme name.
+  int inputs = 0;      ///< Its actuation inputs.
+  int runs = 0;        ///< Runs (objects) summarised.
+  Quartiles best_q_u, best_pgr, force_closure_rate, seconds;  ///< Over the runs (RunRecord fields).
 };
 
 /// Summaries for the schemes in `order` (schemes without runs are reported with runs = 0).

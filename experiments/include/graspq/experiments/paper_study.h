@@ -52,7 +52,7 @@ Eigen::MatrixXd LoadStudySynergyMatrix(const std::string& path, int nq, const st
 /// One grasp of the study: a name and its contacts along the links.
 struct StudyGraspSpec {
   std::string name;  ///< "precision2" … "precision5", "power6".
-  std::vector<LinkFractionContact> contacts;
+  std::vector<LinkFractionContact> contacts;  ///< In grasp order.
 };
 
 /// The five grasps of the study in the order precision2, precision3, precision4, precision5, power6,
@@ -114,35 +114,35 @@ struct EpsilonValue {
 
 /// Fig. 4 row.
 struct Fig4Row {
-  int nz = 0;
-  RobustnessValue pcr;
-  RobustnessValue pgr;
+  int nz = 0;           ///< Activated synergies.
+  RobustnessValue pcr;  ///< PCR of the all-sticking 5-contact grasp.
+  RobustnessValue pgr;  ///< PGR of the 5-contact grasp.
 };
 
 /// Fig. 5 row.
 struct Fig5Row {
-  std::string grasp;
-  int contacts = 0;
-  int nz = 0;
-  RobustnessValue pgr;
+  std::string grasp;     ///< StudyGraspSpec::name.
+  int contacts = 0;      ///< Its number of contacts.
+  int nz = 0;            ///< Activated synergies.
+  RobustnessValue pgr;   ///< PGR.
 };
 
 /// Fig. 6 row (fully actuated).
 struct Fig6Row {
   std::string sweep;  ///< "friction" (f_max fixed) or "max_force" (μ fixed).
-  double friction = 0.0;
-  double max_force = 0.0;
-  int contacts = 0;
-  std::string grasp;
-  RobustnessValue pgr;
-  EpsilonValue q_f;
+  double friction = 0.0;   ///< μ.
+  double max_force = 0.0;  ///< f_max [N].
+  int contacts = 0;        ///< 2 … 6 (6 = the power grasp).
+  std::string grasp;       ///< StudyGraspSpec::name.
+  RobustnessValue pgr;     ///< PGR, fully actuated.
+  EpsilonValue q_f;        ///< Q_F.
 };
 
 /// Fig. 7 row (power grasp).
 struct Fig7Row {
   std::string sweep;  ///< "friction" or "max_force".
-  double friction = 0.0;
-  double max_force = 0.0;
+  double friction = 0.0;   ///< μ.
+  double max_force = 0.0;  ///< f_max [N].
   RobustnessValue pgr_full;       ///< Fully actuated.
   RobustnessValue pgr_synergies;  ///< First fig7_synergies synergies.
   EpsilonValue q_f;
@@ -161,17 +161,17 @@ struct Observation {
 
 /// Everything the study computed.
 struct PaperStudyResult {
-  PaperStudyOptions options;
+  PaperStudyOptions options;   ///< The options it ran with.
   std::string synergy_source;  ///< Where S came from (free text).
   int synergy_columns = 0;     ///< Columns of S available.
-  std::vector<StudyGraspSpec> grasps;
+  std::vector<StudyGraspSpec> grasps;  ///< precision2 … precision5, power6.
   std::vector<VirtualObjectGrasp> grasp_geometry;  ///< Same order as grasps.
   Eigen::MatrixXd actuation_fig7;  ///< The n_a × 6 A of Fig. 7 (one actuator per finger of the power grasp).
-  std::vector<Fig4Row> fig4;
-  std::vector<Fig5Row> fig5;
-  std::vector<Fig6Row> fig6;
-  std::vector<Fig7Row> fig7;
-  double seconds = 0.0;
+  std::vector<Fig4Row> fig4;  ///< nz = 1 … nz_max.
+  std::vector<Fig5Row> fig5;  ///< Grasp-major (precision3, precision4, precision5, power6), then nz.
+  std::vector<Fig6Row> fig6;  ///< The μ sweep, then the f_max sweep; grasps 2 … 6 contacts per point.
+  std::vector<Fig7Row> fig7;  ///< The μ sweep, then the f_max sweep.
+  double seconds = 0.0;       ///< Wall time.
 };
 
 /// Runs the study for `hand` at posture `posture` (q_m, nq) with synergy matrix `synergies` (nq × n,
@@ -198,10 +198,14 @@ inline constexpr double kSlightlyLower = 0.5;
 /// to, and with the same trend as fully actuated (Fig. 7).
 std::vector<Observation> CheckPaperObservations(const PaperStudyResult& result);
 
-/// CSV text of each figure (header line, then one row per Fig*Row, numbers with 17 significant digits).
+/// fig4.csv: header line, then one row per Fig4Row (numbers with 17 significant digits; columns in
+/// docs/paper-study.md).
 std::string Fig4Csv(const PaperStudyResult& result);
+/// fig5.csv, like Fig4Csv.
 std::string Fig5Csv(const PaperStudyResult& result);
+/// fig6.csv, like Fig4Csv.
 std::string Fig6Csv(const PaperStudyResult& result);
+/// fig7.csv, like Fig4Csv.
 std::string Fig7Csv(const PaperStudyResult& result);
 
 /// JSON summary (text, 2-space indent): format tag, conventions, grasps (contact points and normals), the
