@@ -17,6 +17,7 @@
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/wrench_space.h"
 #include "io/grasp_json.h"
+#include "io/robustness_json.h"
 #include "io/output.h"
 
 namespace graspq::app {
@@ -34,6 +35,7 @@ struct ScoreArgs {
   double tolerance = -1.0;  // < 0: the default per cone model
   int max_queries = 20000;
   bool with_explicit = false;
+  RobustnessCliOptions robustness;  // --pcr-method, PGR budget (apps/io/robustness_json.h)
 };
 
 void ApplyOverrides(const ScoreArgs& a, quality::Grasp* g) {
@@ -93,6 +95,11 @@ json BuildDocument(const ScoreArgs& a) {
   out["graspq"] = {{"version", kVersion}, {"command", "score"}};
   out["source"] = source;
   out["measures"] = BuildMeasures(parsed, doc, source, a);
+  // PCR, PGR and the controllable internal forces when the file gives hand_jacobian (same c and ρ).
+  const json forces = AddRobustnessMeasures(doc, source, parsed.grasp.contacts,
+                                            conventions.reference_point, conventions.torque_radius,
+                                            parsed.length_to_m, a.robustness, &out["measures"]);
+  if (!forces.is_null()) out["internal_forces"] = forces;
   json conv = ConventionsToJson(conventions);
   if (parsed.grasp.actuation) {
     json rows = json::array();
@@ -242,6 +249,7 @@ void RegisterScoreCommand(CLI::App& app, CommandAction* selected) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--explicit", a->with_explicit,
                 "Also run the explicit Minkowski-hull reference method where it fits in memory");
+  AddRobustnessOptions(*cmd, &a->robustness);
   cmd->callback([selected, a]() {
     *selected = [a](const CommandContext& ctx) -> int {
       const json doc = BuildDocument(*a);

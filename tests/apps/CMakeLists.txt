@@ -41,3 +41,10 @@ graspq_add_test(experiments_cli_tests
     study_cli_test.cc
   LIBS graspq_app)
 add_dependencies(experiments_cli_tests graspq_cli)
+
+# `graspq score`'s robustness fields and PCR / PGR / internal_forces output (robustness issue).
+graspq_add_test(score_robustness_tests
+  SOURCES
+    score_robustness_test.cc
+  LIBS graspq_app)
+add_dependencies(score_robustness_tests graspq_cli)
