@@ -105,6 +105,7 @@ struct IncrementalHull::Impl {
   MessageStream messages;
   std::vector<double> initial;                   // initial points, row-major per point
   std::vector<std::unique_ptr<double[]>> added;  // points added later (qhull keeps pointers)
+  unsigned int next_unseen_id = 0;  // facets with id >= this are "new" (VisitNewFacets)
 
   explicit Impl(const Eigen::MatrixXd& points) {
     CheckPoints(points);
@@ -219,6 +220,46 @@ std::vector<int> HullVertexIndices(const Eigen::MatrixXd& points) {
 }
 
 Hyperplane IncrementalHull::NearestFacet() const { return impl_->Nearest(); }
+
+void IncrementalHull::VisitFacets(
+    const std::function<void(const double* normal, double offset)>& visit) const {
+  facetT* facet;
+  FORALLfacet_(impl_->qh->facet_list) {
+    if (facet->visible || facet->normal == nullptr) continue;
+    visit(facet->normal, -facet->offset);  // qhull: normal·x + offset = 0, inside < 0
+  }
+}
+
+void IncrementalHull::VisitNewFacets(
+    const std::function<void(const double* normal, double offset)>& visit) {
+  // qhull appends new facets at the end of its facet list (before the facet_tail sentinel), with
+  // increasing ids: walk back from the tail over the ids not seen yet.
+  qhT* qh = impl_->qh;
+  for (facetT* facet = qh->facet_tail->previous; facet != nullptr; facet = facet->previous) {
+    if (facet->id < impl_->next_unseen_id) break;
+    if (facet->visible || facet->normal == nullptr) continue;
+    visit(facet->normal, -facet->offset);
+  }
+  impl_->next_unseen_id = qh->facet_id;
+}
+
+std::vector<Hyperplane> IncrementalHull::Facets() const {
+  std::vector<Hyperplane> out;
+  const int dim = impl_->dim;
+  VisitFacets([&](const double* normal, double offset) {
+    out.push_back(Hyperplane{Eigen::Map<const Eigen::VectorXd>(normal, dim), offset});
+  });
+  return out;
+}
+
+std::vector<Hyperplane> IncrementalHull::TakeNewFacets() {
+  std::vector<Hyperplane> out;
+  const int dim = impl_->dim;
+  VisitNewFacets([&](const double* normal, double offset) {
+    out.push_back(Hyperplane{Eigen::Map<const Eigen::VectorXd>(normal, dim), offset});
+  });
+  return out;
+}
 
 HullSummary IncrementalHull::Summary() const { return impl_->Summarize(); }
 

@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <queue>
 #include <vector>
 
 #include "graspq/common/error.h"
@@ -148,35 +150,89 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   for (std::size_t i = 0; i < points.size(); ++i)
     initial.col(static_cast<Eigen::Index>(i)) = points[i];
   IncrementalHull hull(initial);
+  hull.VisitNewFacets([](const double*, double) {});  // the heap starts from a full scan
 
-  // 3. Grow: query along the nearest facet's normal, add the support point beyond it.
+  // 3. Grow: query along the normal of the facet nearest the origin, add the support point beyond
+  // it.
+  //    Facets are kept in a min-heap by offset, fed with the facets each insertion creates, so that
+  //    the hull need not be scanned every iteration. The heap only chooses query directions: an
+  //    entry whose facet has been grown past is recognised (some point of P lies beyond it) and
+  //    dropped, and every lower bound is certified by a full scan of the hull's facets
+  //    (NearestFacet) before it is used.
+  struct Entry {
+    double offset;
+    Vector6d normal;
+    std::size_t points_when_made;  // only later points can lie beyond this facet
+    bool operator>(const Entry& o) const { return offset > o.offset; }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  // A facet with offset ≥ (1 − rel)·U can neither improve U (h ≥ offset along its normal) nor keep
+  // the bounds apart: only nearer facets are worth a query.
+  auto push = [&](const double* normal, double offset) {
+    if (offset >= (1.0 - rel) * upper) return;
+    heap.push(Entry{offset, Eigen::Map<const Vector6d>(normal), points.size()});
+  };
+  auto refill = [&]() {
+    heap = decltype(heap)();
+    hull.VisitFacets(push);
+  };
+  // Whether a point added after the entry was made lies beyond its hyperplane (it was grown past).
+  auto stale = [&points, zero_tol](const Entry& e) {
+    for (std::size_t k = e.points_when_made; k < points.size(); ++k) {
+      if (e.normal.dot(points[k]) > e.offset + zero_tol) return true;
+    }
+    return false;
+  };
+  refill();
   double lower = 0.0;
   bool converged = false;
+  bool stalled = false;
   while (result.support_queries < options.max_support_queries) {
-    const Hyperplane facet = hull.NearestFacet();
-    const Vector6d a = Vector6d(facet.normal).normalized();
-    const double b = facet.offset;
+    if (heap.empty()) refill();
+    if (heap.empty()) {  // every facet of P is within the tolerance of U: certify and stop
+      const Hyperplane nearest = hull.NearestFacet();
+      lower = nearest.offset > zero_tol ? nearest.offset : 0.0;
+      converged = lower > 0.0 && upper - lower <= rel * upper;
+      break;
+    }
+    const Entry top = heap.top();
+    heap.pop();
+    if (stale(top)) continue;
+    const Vector6d a = top.normal.normalized();
     if (query(a, &s)) {
       const HullSummary summary = hull.Summary();
       result.hull_vertices = summary.num_vertices;
       result.hull_facets = summary.num_facets;
       return finish();
     }
-    // P ⊂ GWS, so the ball of radius b is inside the GWS once the origin is strictly inside P.
-    lower = b > zero_tol ? b : 0.0;
-    if (lower > 0.0 && upper - lower <= rel * upper) {
-      converged = true;
-      break;
+    if (top.offset > zero_tol && upper - top.offset <= rel * upper) {
+      // Candidate convergence: certify with every facet of P (P ⊂ GWS, so the ball of radius of its
+      // nearest facet's offset is inside the GWS once the origin is strictly inside P).
+      const Hyperplane nearest = hull.NearestFacet();
+      lower = nearest.offset > zero_tol ? nearest.offset : 0.0;
+      if (lower > 0.0 && upper - lower <= rel * upper) {
+        converged = true;
+        break;
+      }
+      refill();  // the heap missed a facet (a merge): start again from all of them
+      continue;
     }
-    if (!hull.AddPoint(s)) break;  // s is within rounding of P: no further progress possible
+    if (!hull.AddPoint(s)) {  // s is within rounding of P: no further progress along a
+      if (stalled) break;
+      stalled = true;
+      refill();
+      continue;
+    }
+    stalled = false;
+    points.push_back(s);
+    hull.VisitNewFacets(push);
   }
   const HullSummary summary = hull.Summary();
   result.hull_vertices = summary.num_vertices;
   result.hull_facets = summary.num_facets;
-  // The last facet may have been grown past: take the final hull's nearest facet as L.
-  if (!converged) {
+  if (!converged) {  // budget or stall: the certified lower bound of the final hull
     const double b = summary.nearest_facet.offset;
-    lower = std::max(lower, b > zero_tol ? b : 0.0);
+    lower = b > zero_tol ? b : 0.0;
   }
   result.weakest_direction = weakest;
   if (lower > 0.0) {

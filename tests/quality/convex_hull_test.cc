@@ -56,6 +56,32 @@ TEST(ConvexHull, IncrementalGrowthMatchesBatch) {
   EXPECT_FALSE(hull.AddPoint(Eigen::VectorXd::Zero(6)));
 }
 
+// The facets reported as new after each insertion, together with the initial ones, include every
+// facet of the hull at every step (what the Q_ε loop's facet heap relies on).
+TEST(ConvexHull, NewFacetsCoverEveryFacet) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd pts(6, 80);
+  for (int i = 0; i < pts.size(); ++i) pts.data()[i] = g(rng);
+  IncrementalHull hull(pts.leftCols(12));
+  std::vector<Eigen::VectorXd> seen;
+  for (const Hyperplane& h : hull.TakeNewFacets()) seen.push_back(h.normal);
+  EXPECT_EQ(static_cast<int>(seen.size()), hull.Summary().num_facets);
+  for (int i = 12; i < 80; ++i) {
+    const bool added = hull.AddPoint(pts.col(i));
+    const std::vector<Hyperplane> fresh = hull.TakeNewFacets();
+    if (!added) {
+      EXPECT_TRUE(fresh.empty());
+    }
+    for (const Hyperplane& h : fresh) seen.push_back(h.normal);
+    for (const Hyperplane& f : hull.Facets()) {
+      bool found = false;
+      for (const Eigen::VectorXd& n : seen) found = found || (n - f.normal).norm() < 1e-15;
+      ASSERT_TRUE(found) << "facet missed after point " << i;
+    }
+  }
+}
+
 TEST(ConvexHull, FlatInputIsAnInternalErrorWithQhullsMessageAndTheInput) {
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(3, 5);
   p(0, 1) = 1;

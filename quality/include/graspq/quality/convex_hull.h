@@ -11,6 +11,7 @@
 /// reported as graspq::InternalError carrying qhull's own message and every input point at full
 /// precision, so that the case can be reproduced.
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -71,6 +72,22 @@ class IncrementalHull {
 
   /// The facet with the smallest offset (see HullSummary::nearest_facet). O(number of facets).
   Hyperplane NearestFacet() const;
+
+  /// Every current facet's hyperplane. O(number of facets).
+  std::vector<Hyperplane> Facets() const;
+
+  /// Calls visit(normal, offset) for every current facet (normal: d values, unit, outward; offset
+  /// as in Hyperplane), without allocating.
+  void VisitFacets(const std::function<void(const double* normal, double offset)>& visit) const;
+
+  /// Calls visit(normal, offset) for the facets created since the previous call of VisitNewFacets
+  /// or TakeNewFacets (see TakeNewFacets).
+  void VisitNewFacets(const std::function<void(const double* normal, double offset)>& visit);
+
+  /// Hyperplanes of the facets created since the previous call (or since construction): the facets
+  /// qhull appended while adding points. A facet that qhull merged with an older one may be missed,
+  /// so callers that need every facet (to certify a bound) use Facets() or NearestFacet().
+  std::vector<Hyperplane> TakeNewFacets();
 
   /// Current counts and nearest facet.
   HullSummary Summary() const;
