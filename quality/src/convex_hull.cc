@@ -119,18 +119,22 @@ struct IncrementalHull::Impl {
     const int exitcode = GuardedNewQhull(qh, dim, count, initial.data(), messages.file());
     built = true;
     if (exitcode != 0) {
+      // The destructor does not run when the constructor throws: free qhull's memory here.
+      Free();
       const std::string text = messages.Text();
       throw InternalError("qhull failed (exit code " + std::to_string(exitcode) + "): " + text +
                           "\n" + DescribePoints(initial.data(), dim, count));
     }
   }
 
-  ~Impl() {
-    if (built) {
-      qh_freeqhull(qh, !qh_ALL);
-      int curlong = 0, totlong = 0;
-      qh_memfreeshort(qh, &curlong, &totlong);
-    }
+  ~Impl() { Free(); }
+
+  void Free() {
+    if (!built) return;
+    built = false;
+    qh_freeqhull(qh, !qh_ALL);
+    int curlong = 0, totlong = 0;
+    qh_memfreeshort(qh, &curlong, &totlong);
   }
 
   Hyperplane Nearest() const {
