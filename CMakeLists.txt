@@ -19,6 +19,11 @@ include(GraspqTarget)
 if(GRASPQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen trusts glibc's 16-byte-aligned malloc except under ASan, where it switches to its own offset
+  # ("handmade") allocation. OMPL and FCL were built without ASan, so Eigen templates instantiated in
+  # both (e.g. JacobiSVD::allocate inside ompl::base::ProjectionMatrix) would allocate one way and free
+  # the other (ASan: bad-free). ASan's malloc is 16-byte aligned as well, so keep Eigen's glibc path.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # ---- Dependencies (all from Debian 12 packages; scripts/install-deps.sh installs them) ----

@@ -17,7 +17,10 @@ while [ $# -gt 0 ]; do
 done
 bash "$root/scripts/install-deps.sh"
 build_type=Release
-[ "$sanitize" = ON ] && build_type=RelWithDebInfo
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" >/dev/null
+bench=ON
+# The sanitizer build is for the test suite: no benchmarks (timings under ASan mean nothing).
+[ "$sanitize" = ON ] && build_type=RelWithDebInfo && bench=OFF
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
+  -DGRASPQ_BUILD_BENCH="$bench" >/dev/null
 jobs="$(nproc)"
 cmake --build "$build_dir" -j "$jobs" "${target[@]}"

@@ -8,7 +8,9 @@ if(NOT rc EQUAL 0)
 endif()
 set(extra "")
 if(SANITIZE)
-  set(extra "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+  # Same Eigen allocation path as the sanitizer build of graspq (top-level CMakeLists.txt says why).
+  set(extra "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
+            "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${DOWNSTREAM_SRC}" -B "${WORK_DIR}/build"
                   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} ${extra}
