@@ -355,7 +355,10 @@ nlohmann::json FkJson(const FkArgs& args) {
         {"frame", "world W; X_WH from --pose (default identity); hand root frame H = " + m.links[0].name},
         {"jacobian", "3 x nq per point, world components, columns in 'coordinates' order, mimic joints "
                      "included"},
-        {"actuation_matrix", "n_a x n_points: 1 if the actuator moves the point's link"}}},
+        {"actuator_point_incidence", "n_a x n_points: 1 if the actuator moves the point's link"},
+        {"actuation_matrix", "n_groups x n_points, the A of GWS_U: points moved by the same set of "
+                             "actuators form one group (actuation_groups lists each group's actuators); "
+                             "a point no actuator moves has a zero column"}}},
       {"input", input},
       {"within_limits", kinematics::WithinLimits(m, q, 1e-12)},
       {"coordinates", ByJoint(m, q)},
@@ -376,7 +379,18 @@ nlohmann::json FkJson(const FkArgs& args) {
     nlohmann::json names = nlohmann::json::array();
     for (const auto& act : m.actuators) names.push_back(act.name);
     out["actuators"] = names;
-    out["actuation_matrix"] = Rows(kinematics::ActuationMatrix(m, contact_links));
+    const Eigen::MatrixXd incidence =
+        kinematics::ActuatorContactIncidence(m, kinematics::ActuationSynergyMatrix(m), contact_links);
+    const kinematics::ActuationGroups groups = kinematics::GroupContactsByInputs(incidence);
+    out["actuator_point_incidence"] = Rows(incidence);
+    out["actuation_matrix"] = Rows(groups.matrix);
+    nlohmann::json group_names = nlohmann::json::array();
+    for (const auto& inputs : groups.inputs) {
+      nlohmann::json g = nlohmann::json::array();
+      for (int a : inputs) g.push_back(m.actuators[static_cast<size_t>(a)].name);
+      group_names.push_back(g);
+    }
+    out["actuation_groups"] = group_names;
   }
   out["points"] = points;
   return out;

@@ -1,5 +1,6 @@
 #include "graspq/kinematics/actuation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "graspq/common/error.h"
@@ -34,25 +35,53 @@ std::vector<bool> CoordinatesMovingLink(const HandModel& model, int link) {
   return moves;
 }
 
-Eigen::MatrixXd ActuationMatrix(const HandModel& model, const Eigen::MatrixXd& S_in,
-                                const std::vector<int>& contact_links, double tol) {
-  GRASPQ_THROW_UNLESS(S_in.rows() == model.nq(), "ActuationMatrix: the input matrix has ", S_in.rows(),
-                      " rows, hand '", model.name, "' has nq = ", model.nq());
-  GRASPQ_THROW_UNLESS(tol >= 0, "ActuationMatrix: negative tolerance ", tol);
-  CheckLinks(model, contact_links, "ActuationMatrix");
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(S_in.cols(), static_cast<Eigen::Index>(contact_links.size()));
+Eigen::MatrixXd ActuatorContactIncidence(const HandModel& model, const Eigen::MatrixXd& S_in,
+                                         const std::vector<int>& contact_links, double tol) {
+  GRASPQ_THROW_UNLESS(S_in.rows() == model.nq(), "ActuatorContactIncidence: the input matrix has ",
+                      S_in.rows(), " rows, hand '", model.name, "' has nq = ", model.nq());
+  GRASPQ_THROW_UNLESS(tol >= 0, "ActuatorContactIncidence: negative tolerance ", tol);
+  CheckLinks(model, contact_links, "ActuatorContactIncidence");
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(S_in.cols(), static_cast<Eigen::Index>(contact_links.size()));
   for (size_t c = 0; c < contact_links.size(); ++c) {
     const std::vector<bool> moves = CoordinatesMovingLink(model, contact_links[c]);
     for (Eigen::Index i = 0; i < S_in.cols(); ++i) {
       for (int k = 0; k < model.nq(); ++k) {
         if (moves[static_cast<size_t>(k)] && std::abs(S_in(k, i)) > tol) {
-          A(i, static_cast<Eigen::Index>(c)) = 1.0;
+          M(i, static_cast<Eigen::Index>(c)) = 1.0;
           break;
         }
       }
     }
   }
-  return A;
+  return M;
+}
+
+ActuationGroups GroupContactsByInputs(const Eigen::MatrixXd& incidence) {
+  const Eigen::Index nc = incidence.cols();
+  std::vector<std::vector<int>> sets;  // input set of each group
+  std::vector<int> group_of(static_cast<size_t>(nc), -1);
+  for (Eigen::Index j = 0; j < nc; ++j) {
+    std::vector<int> inputs;
+    for (Eigen::Index i = 0; i < incidence.rows(); ++i) {
+      if (incidence(i, j) != 0.0) inputs.push_back(static_cast<int>(i));
+    }
+    if (inputs.empty()) continue;
+    auto it = std::find(sets.begin(), sets.end(), inputs);
+    group_of[static_cast<size_t>(j)] = static_cast<int>(it - sets.begin());
+    if (it == sets.end()) sets.push_back(std::move(inputs));
+  }
+  ActuationGroups groups;
+  groups.matrix = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sets.size()), nc);
+  for (Eigen::Index j = 0; j < nc; ++j) {
+    if (group_of[static_cast<size_t>(j)] >= 0) groups.matrix(group_of[static_cast<size_t>(j)], j) = 1.0;
+  }
+  groups.inputs = std::move(sets);
+  return groups;
+}
+
+Eigen::MatrixXd ActuationMatrix(const HandModel& model, const Eigen::MatrixXd& S_in,
+                                const std::vector<int>& contact_links, double tol) {
+  return GroupContactsByInputs(ActuatorContactIncidence(model, S_in, contact_links, tol)).matrix;
 }
 
 Eigen::MatrixXd ActuationMatrix(const HandModel& model, const std::vector<int>& contact_links) {

@@ -115,9 +115,16 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
     }
   }
 
-  // Actuation matrix, plus a wrist row for contacts no actuator reaches.
-  Eigen::MatrixXd A = kinematics::ActuationMatrix(hand, m.contact_links);
-  for (const auto& a : hand.actuators) m.actuator_labels.push_back(a.name);
+  // Actuation matrix: contacts moved by the same set of actuators share one group (one row, labelled
+  // with those actuators' names, '+'-joined), plus a wrist row for contacts no actuator reaches.
+  const kinematics::ActuationGroups groups = kinematics::GroupContactsByInputs(
+      kinematics::ActuatorContactIncidence(hand, kinematics::ActuationSynergyMatrix(hand), m.contact_links));
+  Eigen::MatrixXd A = groups.matrix;
+  for (const auto& inputs : groups.inputs) {
+    std::string label;
+    for (int a : inputs) label += (label.empty() ? "" : "+") + hand.actuators[static_cast<std::size_t>(a)].name;
+    m.actuator_labels.push_back(label);
+  }
   std::vector<int> unreached;
   for (int j = 0; j < nc; ++j) {
     if (A.rows() == 0 || A.col(j).maxCoeff() <= 0) unreached.push_back(j);
@@ -132,7 +139,7 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
   for (int j = 0; j < nc; ++j) {
     std::string label;
     for (int a = 0; a < A.rows(); ++a) {
-      if (A(a, j) > 0) label += (label.empty() ? "" : "+") + m.actuator_labels[static_cast<std::size_t>(a)];
+      if (A(a, j) > 0) label = m.actuator_labels[static_cast<std::size_t>(a)];
     }
     m.contact_actuators.push_back(label);
   }
@@ -200,6 +207,15 @@ quality::PgrOptions PgrOptionsFor(const ScoringOptions& options) {
   return p;
 }
 
+// Sets the score to a robustness value (PCR or PGR); a non-positive one rejects the grasp.
+void ScoreRobustness(double value, ObjectiveValue* v) {
+  v->score = value;
+  if (!(v->score > 0)) {
+    v->score = 0;
+    v->rejection = kRejectZeroRobustness;
+  }
+}
+
 }  // namespace
 
 ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, const ScoringOptions& options,
@@ -215,14 +231,10 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
   if (objective == Objective::kPCR || objective == Objective::kPGR) {
     if (objective == Objective::kPCR) {
       v.pcr = quality::ComputePcr(model.robustness, options.pcr);
-      v.score = v.pcr->value;
+      ScoreRobustness(v.pcr->value, &v);
     } else {
       v.pgr = quality::ComputePgr(model.robustness, PgrOptionsFor(options));
-      v.score = v.pgr->value;
-    }
-    if (!(v.score > 0)) {
-      v.score = 0;
-      v.rejection = kRejectZeroRobustness;
+      ScoreRobustness(v.pgr->value, &v);
     }
     return v;
   }
@@ -246,11 +258,7 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
   }
   if (objective == Objective::kForceClosureThenPGR) {
     v.pgr = quality::ComputePgr(model.robustness, PgrOptionsFor(options));
-    v.score = v.pgr->value;
-    if (!(v.score > 0)) {
-      v.score = 0;
-      v.rejection = kRejectZeroRobustness;
-    }
+    ScoreRobustness(v.pgr->value, &v);
     return v;
   }
   v.score = v.epsilon->value;

@@ -80,7 +80,11 @@ TEST(HandCli, FkPrintsLinkPosesFingertipsAndPointJacobians) {
   ASSERT_EQ(j["points"][0]["jacobian"][0].size(), 20u);
   // d tip / d index_j1 (ab/adduction about +z): z × (p - o) = z × (0, 0.082, 0) = (-0.082, 0, 0).
   EXPECT_NEAR(j["points"][0]["jacobian"][0][4].get<double>(), -0.082, 1e-15);
-  EXPECT_EQ(j["actuation_matrix"].size(), 20u);
+  EXPECT_EQ(j["actuator_point_incidence"].size(), 20u);
+  // Fully actuated: the two points are moved by different joint sets, so they are two groups (A = I).
+  EXPECT_EQ(j["actuation_matrix"], nlohmann::json::parse("[[1.0, 0.0], [0.0, 1.0]]"));
+  ASSERT_EQ(j["actuation_groups"].size(), 2u);
+  EXPECT_EQ(j["actuation_groups"][0].size(), 4u);  // index j1..j4 move index_link4
   EXPECT_TRUE(j["within_limits"].get<bool>());
 }
 

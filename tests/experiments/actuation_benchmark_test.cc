@@ -72,15 +72,17 @@ TEST(ActuationSchemesTest, SchemesBecomeTheHandsActuators) {
   EXPECT_EQ(full.inputs, 20);
   EXPECT_EQ(full.preshape.mode, "actuators");
   EXPECT_LE((kinematics::ActuationSynergyMatrix(full.hand) - Eigen::MatrixXd::Identity(20, 20)).norm(), 0.0);
-  // Custom tendons: the index tendon drives the index flexion joints only, so A has one row per tendon and
-  // a fingertip contact on the index is reached by the index tendon alone.
+  // Custom tendons: the index tendon drives the index flexion joints only, so the incidence has one row
+  // per tendon and a fingertip contact on the index is reached by the index tendon alone.
   const SchemeHand tendons = ApplyScheme(hand, schemes[7]);
   ASSERT_EQ(tendons.inputs, 6);
   const int tip = hand.LinkIndex("index_link4");
-  const Eigen::MatrixXd A = kinematics::ActuationMatrix(tendons.hand, {tip});
-  ASSERT_EQ(A.rows(), 6);
-  EXPECT_EQ(A.col(0).sum(), 1.0);
-  EXPECT_EQ(A(2, 0), 1.0);  // inputs: thumb_opposition, thumb, index, ...
+  const Eigen::MatrixXd M = kinematics::ActuatorContactIncidence(
+      tendons.hand, kinematics::ActuationSynergyMatrix(tendons.hand), {tip});
+  ASSERT_EQ(M.rows(), 6);
+  EXPECT_EQ(M.col(0).sum(), 1.0);
+  EXPECT_EQ(M(2, 0), 1.0);  // inputs: thumb_opposition, thumb, index, ...
+  EXPECT_EQ(kinematics::ActuationMatrix(tendons.hand, {tip}), Eigen::MatrixXd::Ones(1, 1));
   EXPECT_EQ(tendons.hand.actuators[0].closing_sign, 1.0);  // -thumb_j1 projected on the closing motion (thumb_j1 closes with -1)
 }
 

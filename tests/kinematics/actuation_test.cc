@@ -44,13 +44,21 @@ TEST(Actuation, Fig3bPowerGraspActuationMatrix) {
   const HandModel model = LoadBundled("adaptive_gripper_3f");
   const std::vector<int> links = Links(model, {"finger_a_link1", "finger_a_link3", "finger_b_link2",
                                                "finger_b_link3", "finger_c_link1", "finger_c_link3"});
+  Eigen::MatrixXd incidence(4, 6);
+  incidence << 1, 1, 0, 0, 0, 0,  //
+      0, 0, 1, 1, 0, 0,           //
+      0, 0, 0, 0, 1, 1,           //
+      0, 0, 1, 1, 1, 1;           // the scissor moves fingers b and c (c through the mimic)
+  EXPECT_EQ(ActuatorContactIncidence(model, ActuationSynergyMatrix(model), links), incidence);
+  // Grouped by actuator set ({a}, {b, scissor}, {c, scissor}): exactly the paper's matrix.
   const Eigen::MatrixXd A = ActuationMatrix(model, links);
-  Eigen::MatrixXd expected(4, 6);
+  Eigen::MatrixXd expected(3, 6);
   expected << 1, 1, 0, 0, 0, 0,  //
       0, 0, 1, 1, 0, 0,          //
-      0, 0, 0, 0, 1, 1,          //
-      0, 0, 1, 1, 1, 1;          // the scissor moves fingers b and c (c through the mimic)
+      0, 0, 0, 0, 1, 1;
   EXPECT_EQ(A, expected) << A;
+  const ActuationGroups groups = GroupContactsByInputs(incidence);
+  EXPECT_EQ(groups.inputs, (std::vector<std::vector<int>>{{0}, {1, 3}, {2, 3}}));
   const std::vector<std::string> labels = ContactFingerLabels(model, links);
   EXPECT_EQ(labels, (std::vector<std::string>{"finger_a", "finger_a", "finger_b", "finger_b", "finger_c",
                                               "finger_c"}));
@@ -67,13 +75,38 @@ TEST(Actuation, Fig3bWithPerFingerInputsOnTheAnthropomorphicHand) {
   Eigen::MatrixXd expected(3, 6);
   expected << 1, 1, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 1;
   EXPECT_EQ(ActuationMatrix(model, S_in, links), expected);
-  // Fully actuated: A(joint, contact) = 1 for the joints proximal to the contact.
-  const Eigen::MatrixXd A = ActuationMatrix(model, Links(model, {"index_link3", "palm"}));
-  ASSERT_EQ(A.rows(), 20);
+  // Fully actuated: M(joint, contact) = 1 for the joints proximal to the contact.
+  const std::vector<int> two = Links(model, {"index_link3", "palm"});
+  const Eigen::MatrixXd M = ActuatorContactIncidence(model, ActuationSynergyMatrix(model), two);
+  ASSERT_EQ(M.rows(), 20);
   for (int k = 0; k < 20; ++k) {
-    EXPECT_EQ(A(k, 0), (k >= 4 && k <= 6) ? 1.0 : 0.0) << k;  // index j1..j3 move link3
-    EXPECT_EQ(A(k, 1), 0.0);
+    EXPECT_EQ(M(k, 0), (k >= 4 && k <= 6) ? 1.0 : 0.0) << k;  // index j1..j3 move link3
+    EXPECT_EQ(M(k, 1), 0.0);
   }
+  // ... and A has one group for link3 and a zero column for the palm.
+  EXPECT_EQ(ActuationMatrix(model, two), (Eigen::MatrixXd(1, 2) << 1, 0).finished());
+  // Contacts on different links of a fully actuated hand are independent: A = I, so Q_U = Q_F.
+  const std::vector<int> six = Links(model, {"thumb_link3", "thumb_link4", "index_link3", "index_link4",
+                                             "middle_link3", "middle_link4"});
+  EXPECT_EQ(ActuationMatrix(model, six), Eigen::MatrixXd::Identity(6, 6));
+  // Two contacts on one link share its joints: one group.
+  EXPECT_EQ(ActuationMatrix(model, Links(model, {"index_link4", "index_link4"})), Eigen::MatrixXd::Ones(1, 2));
+}
+
+// Every contact an input reaches is in exactly one group; equal incidence columns share a group.
+TEST(Actuation, GroupsPartitionTheReachedContacts) {
+  Eigen::MatrixXd M(3, 5);
+  M << 1, 0, 1, 0, 0,  //
+      1, 1, 1, 0, 0,   //
+      0, 1, 0, 0, 1;
+  const ActuationGroups g = GroupContactsByInputs(M);
+  Eigen::MatrixXd expected(3, 5);
+  expected << 1, 0, 1, 0, 0,  //
+      0, 1, 0, 0, 0,          //
+      0, 0, 0, 0, 1;
+  EXPECT_EQ(g.matrix, expected);
+  EXPECT_EQ(g.inputs, (std::vector<std::vector<int>>{{0, 1}, {1, 2}, {2}}));
+  EXPECT_EQ(GroupContactsByInputs(Eigen::MatrixXd::Zero(2, 3)).matrix.rows(), 0);
 }
 
 TEST(Actuation, BarrettSpreadAndCoupling) {
@@ -91,11 +124,12 @@ TEST(Actuation, BarrettSpreadAndCoupling) {
   EXPECT_EQ(S.col(3).cwiseAbs().sum(), 1.0);
   const Eigen::MatrixXd A = ActuationMatrix(model, Links(model, {"finger_1_distal", "finger_2_proximal",
                                                                  "finger_3_distal", "palm"}));
-  Eigen::MatrixXd expected(4, 4);
+  // Incidence rows f1, f2, f3, spread: the spread moves fingers 1 and 2 (2 through the mimic), not the
+  // fixed finger 3; grouped by actuator set: {f1, spread}, {f2, spread}, {f3}, palm unreached.
+  Eigen::MatrixXd expected(3, 4);
   expected << 1, 0, 0, 0,  //
       0, 1, 0, 0,          //
-      0, 0, 1, 0,          //
-      1, 1, 0, 0;          // spread moves fingers 1 and 2 (2 through the mimic), not the fixed finger 3
+      0, 0, 1, 0;
   EXPECT_EQ(A, expected) << A;
 }
 
@@ -167,6 +201,7 @@ TEST(Actuation, NonAdaptiveActuatorStopsWhenBlocked) {
 TEST(Actuation, WrongSizesThrow) {
   const HandModel model = LoadBundled("barrett_like");
   EXPECT_THROW(ActuationMatrix(model, Eigen::MatrixXd::Zero(3, 2), {1}), InputError);
+  EXPECT_THROW(ActuatorContactIncidence(model, Eigen::MatrixXd::Zero(3, 2), {1}), InputError);
   EXPECT_THROW(ActuationMatrix(model, {99}), InputError);
   EXPECT_THROW(ContactFingerLabels(model, {-2}), InputError);
 }

@@ -58,6 +58,15 @@ void CheckGrasps(const kinematics::HandModel& hand, const objects::ObjectModel& 
     const quality::EpsilonResult qu = quality::ComputeEpsilon(g.model.grasp, quality::WrenchSpace::kU);
     EXPECT_EQ(qu.value, g.measures.q_u.value);
     EXPECT_EQ(qu.status, g.measures.q_u.status);
+    // A puts every contact in exactly one actuator group, so GWS_S ⊆ GWS_U ⊆ GWS_F and the certified
+    // bounds are ordered: Q_S ≤ Q_U ≤ Q_F.
+    ASSERT_TRUE(g.model.grasp.actuation.has_value());
+    const Eigen::MatrixXd& A = *g.model.grasp.actuation;
+    for (Eigen::Index j = 0; j < A.cols(); ++j) {
+      EXPECT_EQ(A.col(j).sum(), 1.0) << "contact " << j << " is in " << A.col(j).sum() << " groups";
+    }
+    EXPECT_LE(g.measures.q_s.lower, g.measures.q_u.upper);
+    EXPECT_LE(g.measures.q_u.lower, g.measures.q_f.upper);
   }
   // Distinct.
   for (std::size_t i = 0; i < r.grasps.size(); ++i) {

@@ -79,8 +79,10 @@ struct ScoringOptions {
 struct GraspModel {
   quality::Grasp grasp;  ///< Contacts (finger and link labels, f_max), A, c, ρ, cone, force bound, object.
   std::vector<int> contact_links;               ///< Hand link of each contact.
-  std::vector<std::string> contact_actuators;   ///< Actuators reaching each contact, '+'-joined.
-  std::vector<std::string> actuator_labels;     ///< Row labels of A (actuator names, maybe "wrist").
+  std::vector<std::string> contact_actuators;   ///< Label of each contact's row of A.
+  /// Row labels of A: one row per actuator group (contacts moved by the same actuators,
+  /// kinematics::GroupContactsByInputs), labelled with those actuators' names '+'-joined; maybe "wrist".
+  std::vector<std::string> actuator_labels;
   quality::RealizableForces realizable;         ///< From the joint torque limits.
   Eigen::MatrixXd hand_jacobian;                ///< J, 3·nc × nq (world).
   Eigen::VectorXd joint_torque_limits;          ///< nq torque limits used [N·m] (+inf where none).
