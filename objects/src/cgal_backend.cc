@@ -1,6 +1,6 @@
 // The one CGAL translation unit for I/O and repair (cgal_boolean.cc is the other, for the union).
 // Everything CGAL can throw (CGAL::Failure_exception from its assertions, std::bad_alloc,
-// std::exception) is caught here and turned into a false return with a message.
+// std::exception) is caught (Guard, cgal_surface_mesh.h) and turned into a false return with a message.
 #include "cgal_backend.h"
 
 #include <exception>
@@ -8,74 +8,18 @@
 #include <iterator>
 #include <stdexcept>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/boost/graph/iterator.h>
+
+#include "cgal_surface_mesh.h"
 
 namespace graspq::objects::internal {
 namespace {
-
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using Mesh = CGAL::Surface_mesh<Point>;
-namespace PMP = CGAL::Polygon_mesh_processing;
-
-template <typename F>
-bool Guard(std::string* error, const char* what, F&& f) {
-  try {
-    return f();
-  } catch (const CGAL::Failure_exception& e) {
-    if (error) *error = std::string(what) + ": CGAL failure: " + e.what();
-  } catch (const std::bad_alloc&) {
-    if (error) *error = std::string(what) + ": out of memory";
-  } catch (const std::exception& e) {
-    if (error) *error = std::string(what) + ": " + e.what();
-  }
-  return false;
-}
-
-bool ToSurfaceMesh(const TriangleMesh& in, Mesh* out) {
-  std::vector<Point> points;
-  points.reserve(in.vertices.size());
-  for (const auto& v : in.vertices) points.emplace_back(v.x(), v.y(), v.z());
-  std::vector<std::array<std::size_t, 3>> faces;
-  faces.reserve(in.triangles.size());
-  for (const auto& t : in.triangles) {
-    faces.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                     static_cast<std::size_t>(t[2])});
-  }
-  if (!PMP::is_polygon_soup_a_polygon_mesh(faces)) return false;
-  PMP::polygon_soup_to_polygon_mesh(points, faces, *out);
-  return true;
-}
-
-void FromSurfaceMesh(const Mesh& in, TriangleMesh* out) {
-  out->vertices.clear();
-  out->triangles.clear();
-  std::vector<int> index(in.num_vertices() + in.number_of_removed_vertices(), -1);
-  for (const auto v : in.vertices()) {
-    index[v.idx()] = static_cast<int>(out->vertices.size());
-    const Point& p = in.point(v);
-    out->vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (const auto f : in.faces()) {
-    Eigen::Vector3i tri;
-    int k = 0;
-    for (const auto v : CGAL::vertices_around_face(in.halfedge(f), in)) {
-      if (k < 3) tri[k] = index[v.idx()];
-      ++k;
-    }
-    if (k == 3) out->triangles.push_back(tri);
-  }
-}
 
 struct StopCounting {};
 
