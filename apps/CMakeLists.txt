@@ -4,6 +4,7 @@ add_library(graspq_app STATIC
   io/output.cc
   io/grasp_json.cc
   io/robustness_json.cc
+  io/plots.cc
   commands/format.cc
   commands/score.cc
   commands/object.cc

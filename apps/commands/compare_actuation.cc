@@ -21,6 +21,7 @@
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/planner/scoring.h"
 #include "io/output.h"
+#include "io/plots.h"
 
 namespace graspq::app {
 namespace {
@@ -176,16 +177,7 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
     const experiments::PlotRun run = experiments::RunGnuplot(
         script, {{"dir", dir.string()}, {"hand", hand.name}, {"objective", planner::ObjectiveName(o.objective)}},
         (dir / "plot.log").string(), expected);
-    plots = {{"made", run.ran && run.exit_code == 0 && run.outputs.size() == expected.size()},
-             {"command", run.command},
-             {"exit_code", run.exit_code},
-             {"log", run.log_path},
-             {"files", run.outputs}};
-    if (!run.ran) {
-      *ctx.err << "graspq: warning: gnuplot could not be started; no plots were made\n";
-    } else if (run.exit_code != 0 || run.outputs.size() != expected.size()) {
-      *ctx.err << "graspq: warning: gnuplot failed (exit " << run.exit_code << "); see " << run.log_path << "\n";
-    }
+    plots = PlotReport(run, expected.size(), *ctx.err);
   }
 
   json table = json::array();

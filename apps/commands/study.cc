@@ -16,6 +16,7 @@
 #include "graspq/kinematics/synergy.h"
 #include "graspq/kinematics/urdf_loader.h"
 #include "io/output.h"
+#include "io/plots.h"
 
 namespace graspq::app {
 namespace {
@@ -134,16 +135,7 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
          {"pgr_unit", unit}, {"nz7", std::to_string(o.fig7_synergies)}, {"mu0", Join({o.friction})},
          {"fmax0", Join({o.max_force})}},
         (dir / "plot.log").string(), expected);
-    plots = {{"made", run.ran && run.exit_code == 0 && run.outputs.size() == expected.size()},
-             {"command", run.command},
-             {"exit_code", run.exit_code},
-             {"log", run.log_path},
-             {"files", run.outputs}};
-    if (!run.ran) {
-      *ctx.err << "graspq: warning: gnuplot could not be started; no plots were made (CSV files are written)\n";
-    } else if (run.exit_code != 0 || run.outputs.size() != expected.size()) {
-      *ctx.err << "graspq: warning: gnuplot failed (exit " << run.exit_code << "); see " << run.log_path << "\n";
-    }
+    plots = PlotReport(run, expected.size(), *ctx.err, "(CSV files are written)");
   }
   summary["plots"] = plots;
   summary["files"] = {(dir / "fig4.csv").string(), (dir / "fig5.csv").string(), (dir / "fig6.csv").string(),
