@@ -184,6 +184,8 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
                    {"success", g.approach.success},
                    {"checked", g.approach.status != planner::ApproachStatus::kNotChecked},
                    {"start_pose", PoseJson(g.approach.X_WH_start)},
+                   {"backoff_direction", {g.approach.backoff_W.x(), g.approach.backoff_W.y(), g.approach.backoff_W.z()}},
+                   {"backoff_tilt_deg", g.approach.backoff_tilt_deg},
                    {"path_length", g.approach.path_length},
                    {"iterations", g.approach.iterations},
                    {"seconds", g.approach.seconds},

@@ -28,6 +28,8 @@ void ApproachOptions::Validate() const {
   GRASPQ_THROW_UNLESS(std::isfinite(time_limit) && time_limit > 0, "approach.time_limit must be > 0 [s], got ",
                       time_limit);
   GRASPQ_THROW_UNLESS(resolution > 0 && resolution < 1, "approach.resolution must be in (0, 1), got ", resolution);
+  GRASPQ_THROW_UNLESS(up_W.allFinite() && up_W.norm() > 0, "approach.up_W must be a non-zero vector, got ",
+                      up_W.transpose());
 }
 
 const char* ApproachStatusName(ApproachStatus status) {
@@ -111,8 +113,6 @@ ApproachResult CheckApproach(const kinematics::HandModel& hand, const CollisionS
   const auto t0 = std::chrono::steady_clock::now();
   ApproachResult result;
   const Eigen::Vector3d a_W = (X_WH_pregrasp.linear() * a_H).normalized();
-  result.X_WH_start = X_WH_pregrasp;
-  result.X_WH_start.translation() -= options.standoff * a_W;
 
   // Validity: every link with geometry free of the object and the obstacles, hand in pre-shape.
   std::vector<int> links;
@@ -134,7 +134,26 @@ ApproachResult CheckApproach(const kinematics::HandModel& hand, const CollisionS
     return result;
   };
   if (!valid_pose(X_WH_pregrasp)) return finish(ApproachStatus::kGoalInCollision);
-  if (!valid_pose(result.X_WH_start)) return finish(ApproachStatus::kStartInCollision);
+
+  // Stand-off pose: straight back along −a_W, else tilted toward up (in the plane of −a_W and up).
+  const Eigen::Vector3d back = -a_W;
+  const Eigen::Vector3d up = options.up_W.normalized();
+  const Eigen::Vector3d up_perp = up - up.dot(back) * back;
+  std::vector<double> tilts = {0.0};
+  if (options.tilt_backoff && up_perp.norm() > 1e-9) tilts.insert(tilts.end(), {30.0, 60.0, 90.0});
+  bool start_free = false;
+  for (double tilt : tilts) {
+    const double t = tilt * M_PI / 180.0;
+    result.backoff_W = tilt == 0.0 ? back : (std::cos(t) * back + std::sin(t) * up_perp.normalized()).normalized();
+    result.backoff_tilt_deg = tilt;
+    result.X_WH_start = X_WH_pregrasp;
+    result.X_WH_start.translation() += options.standoff * result.backoff_W;
+    if (valid_pose(result.X_WH_start)) {
+      start_free = true;
+      break;
+    }
+  }
+  if (!start_free) return finish(ApproachStatus::kStartInCollision);
 
   auto space = std::make_shared<ob::SE3StateSpace>();
   ob::RealVectorBounds bounds(3);
