@@ -2,6 +2,8 @@
 // CSV has the expected rows; re-runs resume; other settings on the same output are refused.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -40,7 +42,7 @@ std::vector<std::vector<std::string>> Rows(const std::string& csv) {
 class CompareActuationCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = ::testing::TempDir() + "compare_actuation_" + std::to_string(::getpid()) + "_" +
+    dir_ = test_support::ScratchDir() + "compare_actuation_" + std::to_string(::getpid()) + "_" +
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::remove_all(dir_);
     schemes_ = dir_ + "_schemes.yaml";

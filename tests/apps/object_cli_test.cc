@@ -1,6 +1,8 @@
 // End-to-end runs of `graspq object info`.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -38,7 +40,7 @@ TEST(ObjectCli, ScaleAndMassOptions) {
 }
 
 TEST(ObjectCli, RepairsAreReported) {
-  const std::string path = ::testing::TempDir() + "graspq_cli_flipped.off";
+  const std::string path = test_support::ScratchDir() + "graspq_cli_flipped.off";
   std::ofstream(path) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   const CliResult r = RunCli("object info '" + path + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -57,7 +59,7 @@ TEST(ObjectCli, TableFormatAndOutFile) {
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("torque radius rho"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("outward oriented   yes"), std::string::npos) << t.out;
-  const std::string out = ::testing::TempDir() + "graspq_cli_info.json";
+  const std::string out = test_support::ScratchDir() + "graspq_cli_info.json";
   const CliResult f = RunCli("object info " + Data("sphere_r40mm.obj") + " --out '" + out + "'");
   ASSERT_EQ(f.exit_code, 0) << f.err;
   EXPECT_TRUE(f.out.empty());
@@ -71,11 +73,11 @@ TEST(ObjectCli, BadInputExitsTwoWithAClearMessage) {
   struct Case {
     std::string args, expect;
   };
-  const std::string nan_file = ::testing::TempDir() + "graspq_cli_nan.obj";
+  const std::string nan_file = test_support::ScratchDir() + "graspq_cli_nan.obj";
   std::ofstream(nan_file) << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
-  const std::string empty_file = ::testing::TempDir() + "graspq_cli_empty.stl";
+  const std::string empty_file = test_support::ScratchDir() + "graspq_cli_empty.stl";
   std::ofstream(empty_file) << "";
-  const std::string broken = ::testing::TempDir() + "graspq_cli_broken.off";
+  const std::string broken = test_support::ScratchDir() + "graspq_cli_broken.off";
   std::ofstream(broken) << "OFF\n8 12 0\n0 0 0\n1 0 0\n";
   for (const Case& c : {Case{"object info /nonexistent/x.obj", "does not exist"},
                         Case{"object info /etc/hostname", "unknown extension"},

@@ -2,6 +2,8 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+
+#include "scratch_dir.h"
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
@@ -27,7 +29,7 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(PlanCli, WritesGraspsThatGraspqScoreReproduces) {
-  const std::string out = ::testing::TempDir() + "plan_cli_out.json";
+  const std::string out = test_support::ScratchDir() + "plan_cli_out.json";
   const auto r = RunCli(kJawOnBox + " --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "no progress bar when stderr is not a terminal: " << r.err;
@@ -52,7 +54,7 @@ TEST(PlanCli, WritesGraspsThatGraspqScoreReproduces) {
       for (const char* field : {"point", "normal", "link", "actuator"}) EXPECT_TRUE(c.contains(field)) << field;
     }
     // Feed the grasp back to `graspq score`: the same numbers.
-    const std::string grasp_file = ::testing::TempDir() + "plan_cli_grasp.json";
+    const std::string grasp_file = test_support::ScratchDir() + "plan_cli_grasp.json";
     std::ofstream(grasp_file) << g["grasp"].dump();
     const auto s = RunCli("score '" + grasp_file + "'");
     ASSERT_EQ(s.exit_code, 0) << s.err;

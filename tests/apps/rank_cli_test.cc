@@ -2,6 +2,8 @@
 // `graspq plan` for hand configurations, and reports bad input.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -16,7 +18,7 @@ using nlohmann::json;
 
 std::string Data(const std::string& f) { return std::string(GRASPQ_DATA_DIR) + "/" + f; }
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
-std::string Temp(const std::string& name) { return ::testing::TempDir() + "rank_" + name; }
+std::string Temp(const std::string& name) { return test_support::ScratchDir() + "rank_" + name; }
 
 json ReadJson(const std::string& path) {
   std::ifstream in(path);

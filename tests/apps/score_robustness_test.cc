@@ -2,6 +2,8 @@
 // internal_forces output, end to end.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include <cmath>
 #include <random>
 #include <string>
@@ -44,7 +46,7 @@ json TripodDoc() {
 }
 
 std::string WriteDoc(const json& doc, const std::string& name) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = test_support::ScratchDir() + name;
   app::WriteFileAtomically(path, doc.dump());
   return path;
 }

@@ -1,6 +1,8 @@
 // `graspq score` end to end, and the grasp JSON format (apps/io/grasp_json.h).
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include <dirent.h>
 #include <cmath>
 #include <fstream>
@@ -122,7 +124,7 @@ TEST(ScoreCli, StdinOverridesExplicitAndOut) {
                 je["measures"][q]["value"].get<double>(), 1e-9);
   }
   // --out writes the file and nothing to stdout.
-  const std::string out = ::testing::TempDir() + "score_out.json";
+  const std::string out = test_support::ScratchDir() + "score_out.json";
   const CliResult o = RunCli("score --out '" + out + "' '" + kFig1 + "'");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_TRUE(o.out.empty());

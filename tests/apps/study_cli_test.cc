@@ -2,6 +2,8 @@
 // observations match the CSVs; bad input is exit 2.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,7 +27,7 @@ std::size_t Lines(const std::string& path) {
 }
 
 TEST(StudyCli, WritesEveryFigureAndTheSummary) {
-  const std::string dir = ::testing::TempDir() + "study_" + std::to_string(::getpid());
+  const std::string dir = test_support::ScratchDir() + "study_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   const CliResult r = RunCli("study paper --out " + Quote(dir) + " --mu-grid 0.5,1 --fmax-grid 20,40 --max-synergies 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -61,7 +63,7 @@ TEST(StudyCli, WritesEveryFigureAndTheSummary) {
 }
 
 TEST(StudyCli, SantelloSynergiesFromTheReferenceData) {
-  const std::string dir = ::testing::TempDir() + "study_santello_" + std::to_string(::getpid());
+  const std::string dir = test_support::ScratchDir() + "study_santello_" + std::to_string(::getpid());
   const CliResult r = RunCli("study paper --out " + Quote(dir) + " --synergies " +
                              Quote(std::string(GRASPQ_GOLDEN_DIR) + "/syngrasp/precision5_ftip.json") +
                              " --mu-grid 0.8 --fmax-grid 30 --max-synergies 1 --fig7-synergies 1 --no-plots --format table");
@@ -72,7 +74,7 @@ TEST(StudyCli, SantelloSynergiesFromTheReferenceData) {
 }
 
 TEST(StudyCli, BadInputIsExitTwo) {
-  const std::string dir = ::testing::TempDir() + "study_bad";
+  const std::string dir = test_support::ScratchDir() + "study_bad";
   const CliResult a = RunCli("study paper");
   EXPECT_EQ(a.exit_code, 2);
   const CliResult b = RunCli("study paper --out " + Quote(dir) + " --synergies /nonexistent/S.txt");

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 #include "graspq/common/error.h"
 #include "graspq/experiments/object_spec.h"
 #include "graspq/kinematics/actuation.h"
@@ -22,7 +24,7 @@ kinematics::HandModel Hand(const std::string& name) {
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = test_support::ScratchDir() + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -200,7 +202,7 @@ TEST(ObjectSpecTest, GeneratedObjectsListsAndErrors) {
   EXPECT_NE(ErrorOf([] { LoadObjectSpec("sphere:-1", 1.0, "--objects"); }).find("'-1' is not a positive size"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { LoadObjectSpec("nothing.obj", 1.0, "--objects"); }).find("neither a mesh file"), std::string::npos);
-  const std::string empty_dir = ::testing::TempDir() + "/no_meshes";
+  const std::string empty_dir = test_support::ScratchDir() + "/no_meshes";
   std::filesystem::create_directories(empty_dir);
   EXPECT_NE(ErrorOf([&] { ExpandObjectList(empty_dir); }).find("holds no mesh file"), std::string::npos);
   const auto bundled = ExpandObjectList(std::string(GRASPQ_DATA_DIR) + "/objects");
