@@ -16,12 +16,6 @@ while [ $# -gt 0 ]; do
   shift
 done
 bash "$root/scripts/install-deps.sh"
-build_type=Release
-bench=ON
-# The sanitizer build is for the test suite: no benchmarks (timings under ASan mean nothing).
-[ "$sanitize" = ON ] && build_type=RelWithDebInfo && bench=OFF
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
-  -DGRASPQ_BUILD_BENCH="$bench" "${launcher[@]}" >/dev/null
 # ccache (installed by install-deps.sh) makes rebuilds of a fresh clone or worktree cheap: paths are
 # hashed relative to the repository root, so two clones of the same sources share cached objects.
 launcher=()
@@ -30,5 +24,11 @@ if command -v ccache >/dev/null 2>&1 && [ "${GRASPQ_NO_CCACHE:-0}" != 1 ]; then
   export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-8G}"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
+build_type=Release
+bench=ON
+# The sanitizer build is for the test suite: no benchmarks (timings under ASan mean nothing).
+[ "$sanitize" = ON ] && build_type=RelWithDebInfo && bench=OFF
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
+  -DGRASPQ_BUILD_BENCH="$bench" "${launcher[@]}" >/dev/null
 jobs="$(nproc)"
 cmake --build "$build_dir" -j "$jobs" "${target[@]}"
