@@ -1,6 +1,7 @@
 #include "graspq/quality/convex_hull.h"
 
 #include <algorithm>
+#include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -19,8 +20,11 @@ namespace graspq::quality {
 namespace {
 
 // Qhull options: plain hull, no joggle (QJ), qhull's default merging of nearly coplanar facets
-// ('Qx' exact pre-merges is qhull's default in 5-D and above).
-constexpr char kQhullCommand[] = "qhull";
+// ('Qx' exact pre-merges is qhull's default in 5-D and above). 'Q12' lets qhull keep a wide facet
+// (vertices far from its fitted plane after merging, as thin near-degenerate wrench sets produce)
+// instead of failing with "wide merge error": graspq's bounds never use the fitted plane's offset,
+// only the facet's vertices (CertifiedNearestFacet), so a wide facet costs accuracy, not validity.
+constexpr char kQhullCommand[] = "qhull Q12";
 
 // Qhull writes its diagnostics to a FILE*: give it an in-memory stream so that the library never
 // prints and the message can be put into the exception.
@@ -97,6 +101,34 @@ int GuardedAddPoint(qhT* qh, double* point, int* added) {
 
 }  // namespace
 
+double VertexOffsetBound(const double* normal, const double* vertices, int count, int dim) {
+  // Rounding model (IEEE double, round to nearest, unit roundoff u = eps/2): a computed sum of d
+  // products is within γ_d·Σ|n_k v_k| of the exact one, γ_d = d·u/(1 − d·u) < (d + 1)·u; the
+  // computed Σ|n_k v_k| and ‖n‖ are within (d + 1)·u relative of theirs. The slack below uses
+  // twice these factors, so the bound also absorbs the rounding of its own evaluation.
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double factor = 2.0 * (dim + 2) * kEps;
+  double norm2 = 0.0;
+  for (int k = 0; k < dim; ++k) norm2 += normal[k] * normal[k];
+  const double norm = std::sqrt(norm2);
+  if (!(norm > 0.0) || count <= 0) return -std::numeric_limits<double>::infinity();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count; ++i) {
+    const double* v = vertices + static_cast<std::size_t>(i) * dim;
+    double dot = 0.0;
+    double magnitude = 0.0;
+    for (int k = 0; k < dim; ++k) {
+      dot += normal[k] * v[k];
+      magnitude += std::abs(normal[k] * v[k]);
+    }
+    lowest = std::min(lowest, dot - factor * magnitude);
+  }
+  // Divide by an over-estimate of ‖n‖ when the bound is positive, an under-estimate otherwise.
+  const double bound =
+      lowest > 0.0 ? lowest / (norm * (1.0 + factor)) : lowest / (norm * (1.0 - factor));
+  return bound > 0.0 ? bound * (1.0 - 2.0 * kEps) : bound * (1.0 + 2.0 * kEps);
+}
+
 struct IncrementalHull::Impl {
   int dim = 0;
   qhT qh_storage;
@@ -153,6 +185,30 @@ struct IncrementalHull::Impl {
     return best;
   }
 
+  Hyperplane CertifiedNearest() const {
+    Hyperplane best;
+    best.normal = Eigen::VectorXd::Zero(dim);
+    best.offset = std::numeric_limits<double>::infinity();
+    std::vector<double> coords;
+    facetT* facet;
+    FORALLfacet_(qh->facet_list) {
+      if (facet->visible || facet->normal == nullptr) continue;
+      coords.clear();
+      vertexT* vertex;
+      vertexT** vertexp;
+      FOREACHvertex_(facet->vertices) {
+        coords.insert(coords.end(), vertex->point, vertex->point + dim);
+      }
+      const int count = static_cast<int>(coords.size()) / dim;
+      const double bound = VertexOffsetBound(facet->normal, coords.data(), count, dim);
+      if (bound < best.offset) {
+        best.offset = bound;
+        for (int k = 0; k < dim; ++k) best.normal[k] = facet->normal[k];
+      }
+    }
+    return best;
+  }
+
   HullSummary Summarize() const {
     HullSummary s;
     s.dimension = dim;
@@ -161,6 +217,7 @@ struct IncrementalHull::Impl {
     s.num_facets = qh->num_facets;
     s.nearest_facet = Nearest();
     s.origin_strictly_inside = s.nearest_facet.offset > 0.0;
+    s.certified_inradius = CertifiedNearest().offset;
     return s;
   }
 };
@@ -224,6 +281,8 @@ std::vector<int> HullVertexIndices(const Eigen::MatrixXd& points) {
 }
 
 Hyperplane IncrementalHull::NearestFacet() const { return impl_->Nearest(); }
+
+Hyperplane IncrementalHull::CertifiedNearestFacet() const { return impl_->CertifiedNearest(); }
 
 void IncrementalHull::VisitFacets(
     const std::function<void(const double* normal, double offset)>& visit) const {

@@ -5,6 +5,8 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "graspq/common/error.h"
@@ -15,8 +17,9 @@
 namespace graspq::quality {
 namespace {
 
-// Relative singular-value threshold for the initial support points to affinely span R^6.
-constexpr double kAffineTolerance = 1e-9;
+// Initial-polytope rounds (each adds the support points along ± the thinnest direction of the
+// points so far); six suffice for a 6-D set, the rest is margin.
+constexpr int kMaxSpanRounds = 24;
 
 using Clock = std::chrono::steady_clock;
 
@@ -34,12 +37,65 @@ int AffineRank(const std::vector<Vector6d>& points, Vector6d* thin_direction) {
   if (!(s[0] > 0.0)) return 0;
   int rank = 0;
   for (int k = 0; k < 6; ++k) {
-    if (s[k] > kAffineTolerance * s[0]) ++rank;
+    if (s[k] > kDegeneracyTolerance * s[0]) ++rank;
   }
   return rank;
 }
 
+// Every input of the model at full precision, so that a defect can be reproduced.
+std::string DescribeModel(const WrenchSpaceModel& model, const EpsilonOptions& options) {
+  std::ostringstream out;
+  out.precision(17);
+  const Eigen::IOFormat row(Eigen::FullPrecision, Eigen::DontAlignCols, " ", "; ", "", "", "[",
+                            "]");
+  out << "wrench space " << ToString(model.space) << ", cone "
+      << (model.conventions.cone.model == ConeModel::kLinear ? "linear" : "exact") << " ("
+      << model.conventions.cone.edges << " edges), scale " << model.scale << ", torque radius "
+      << model.conventions.torque_radius << ", relative_tolerance "
+      << (options.relative_tolerance ? std::to_string(*options.relative_tolerance) : "default")
+      << ", max_support_queries " << options.max_support_queries << "\n";
+  for (const ContactWrenchSet& c : model.contacts) {
+    out << "contact " << c.contact_index << ": mu " << c.friction << " gamma "
+        << c.torsional_friction << " f_max " << c.max_force << " bound "
+        << (c.force_bound == ForceBound::kNormal ? "normal" : "magnitude") << "\n  force_map "
+        << c.force_map.format(row) << "\n  frame " << c.frame.format(row) << "\n  torsion_map "
+        << c.torsion_map.transpose().format(row) << "\n  vertices " << c.vertices.format(row)
+        << "\n";
+  }
+  for (std::size_t g = 0; g < model.groups.size(); ++g) {
+    out << "group " << g << ":";
+    for (std::size_t k = 0; k < model.groups[g].contacts.size(); ++k) {
+      out << ' ' << model.groups[g].contacts[k] << '*' << model.groups[g].weights[k];
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+// Q ≤ (h + rounding)/‖u‖ with ‖u‖ ≥ 1 − 4·eps for a normalised double direction.
+double CertifiedUpper(double h, double rounding) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double bound = h + rounding;
+  return bound > 0.0 ? bound * (1.0 + 8.0 * kEps) : bound;
+}
+
 }  // namespace
+
+double SupportRoundingBound(const WrenchSpaceModel& model) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  return 2.0 * (static_cast<double>(model.groups.size()) + 64.0) * kEps * model.scale;
+}
+
+void CheckCertifiedBounds(double lower, double upper, const WrenchSpaceModel& model,
+                          const EpsilonOptions& options) {
+  if (lower <= upper) return;
+  std::ostringstream out;
+  out.precision(17);
+  out << "Q_eps bounds out of order: certified lower " << lower << " > certified upper " << upper
+      << " (a defect in graspq: please report it with this case)\n"
+      << DescribeModel(model, options);
+  throw InternalError(out.str());
+}
 
 const char* ToString(EpsilonStatus status) {
   switch (status) {
@@ -87,6 +143,10 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   const double zero_tol = kZeroSupportTolerance * model.scale;
   result.zero_tolerance = zero_tol;
   const double rel = result.relative_tolerance;
+  // Rounding allowance of one support value or support point (docs/measures.md, "Certification"):
+  // subtracted from the lower bound, added to the upper bound, and allowed in the stopping test.
+  const double rounding = SupportRoundingBound(model);
+  result.rounding_allowance = rounding;
   auto finish = [&]() -> EpsilonResult {
     result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
@@ -94,6 +154,8 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   auto certify = [&](const Vector6d& u, double h, EpsilonStatus status) {
     result.status = status;
     result.converged = true;
+    // Q = 0 to the tolerance of the status; the certified bound is Q ≤ h + rounding_allowance
+    // (docs/measures.md, "Certification of the bounds").
     result.lower = result.upper = result.value = 0.0;
     result.certificate = u;
     result.certificate_support = h;
@@ -110,7 +172,7 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
     return finish();
   }
 
-  double upper = std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();  // min of the computed h(u)
   Vector6d weakest = Vector6d::Zero();
   // Queries a unit direction; returns true if it certified "not force closure".
   auto query = [&](const Vector6d& u, Vector6d* point) -> bool {
@@ -128,7 +190,9 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   };
 
   // 2. Initial inner polytope: support points along ± the principal directions of the wrench set,
-  //    then along directions orthogonal to their affine hull until it spans R^6.
+  //    then along ± the thinnest direction of their affine hull until it spans R^6. A GWS whose
+  //    width along that direction is within the shared degeneracy tolerance is degenerate (the
+  //    same tolerance as the rank test), with the thinner side as certificate.
   std::vector<Vector6d> points;
   Vector6d s;
   for (int k = 0; k < 6; ++k) {
@@ -139,12 +203,28 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   }
   for (int round = 0;; ++round) {
     Vector6d thin;
-    if (AffineRank(points, &thin) == 6) break;
-    GRASPQ_DEMAND(round < 24, "the support points of a rank-6 wrench space do not span R^6");
-    for (double sign : {1.0, -1.0}) {
-      if (query(sign * thin, &s)) return finish();
-      points.push_back(s);
+    const int affine_rank = AffineRank(points, &thin);
+    if (affine_rank == 6) break;
+    if (round == kMaxSpanRounds) {  // never seen; honest rather than an abort
+      result.status = EpsilonStatus::kUndecided;
+      result.upper = CertifiedUpper(upper, rounding);
+      result.weakest_direction = weakest;
+      return finish();
     }
+    Vector6d s_plus, s_minus;
+    if (query(thin, &s_plus)) return finish();
+    const double h_plus = thin.dot(s_plus);
+    if (query(-thin, &s_minus)) return finish();
+    const double h_minus = -thin.dot(s_minus);
+    if (h_plus + h_minus <= kDegeneracyTolerance * model.scale) {
+      const bool plus_thinner = h_plus <= h_minus;
+      certify(plus_thinner ? Vector6d(thin) : Vector6d(-thin), plus_thinner ? h_plus : h_minus,
+              EpsilonStatus::kDegenerate);
+      result.rank = affine_rank;
+      return finish();
+    }
+    points.push_back(s_plus);
+    points.push_back(s_minus);
   }
   Eigen::MatrixXd initial(6, static_cast<Eigen::Index>(points.size()));
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -152,13 +232,24 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   IncrementalHull hull(initial);
   hull.VisitNewFacets([](const double*, double) {});  // the heap starts from a full scan
 
+  // The stopping test on certified bounds: U − L ≤ rel·U plus the rounding of both bounds.
+  auto close_enough = [&](double certified_lower) {
+    const double u = CertifiedUpper(upper, rounding);
+    return certified_lower > 0.0 && u - certified_lower <= rel * u + 4.0 * rounding;
+  };
+  // The certified lower bound of the current P: every facet's offset recomputed from its vertices
+  // with rounding bounded (CertifiedNearestFacet), less the rounding of the support points.
+  auto certified_lower = [&]() {
+    const double b = hull.CertifiedNearestFacet().offset - rounding;
+    return b > zero_tol ? b : 0.0;
+  };
+
   // 3. Grow: query along the normal of the facet nearest the origin, add the support point beyond
-  // it.
-  //    Facets are kept in a min-heap by offset, fed with the facets each insertion creates, so that
-  //    the hull need not be scanned every iteration. The heap only chooses query directions: an
-  //    entry whose facet has been grown past is recognised (some point of P lies beyond it) and
-  //    dropped, and every lower bound is certified by a full scan of the hull's facets
-  //    (NearestFacet) before it is used.
+  //    it. Facets are kept in a min-heap by offset, fed with the facets each insertion creates, so
+  //    that the hull need not be scanned every iteration. The heap only chooses query directions:
+  //    an entry whose facet has been grown past is recognised (some point of P lies beyond it) and
+  //    dropped, and every lower bound is certified by a full scan of the hull's facets before it
+  //    is used.
   struct Entry {
     double offset;
     Vector6d normal;
@@ -185,14 +276,13 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   };
   refill();
   double lower = 0.0;
-  bool converged = false;
+  bool certified = false;  // `lower` is certified_lower() of the final hull
   bool stalled = false;
   while (result.support_queries < options.max_support_queries) {
     if (heap.empty()) refill();
     if (heap.empty()) {  // every facet of P is within the tolerance of U: certify and stop
-      const Hyperplane nearest = hull.NearestFacet();
-      lower = nearest.offset > zero_tol ? nearest.offset : 0.0;
-      converged = lower > 0.0 && upper - lower <= rel * upper;
+      lower = certified_lower();
+      certified = true;
       break;
     }
     const Entry top = heap.top();
@@ -205,13 +295,12 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
       result.hull_facets = summary.num_facets;
       return finish();
     }
-    if (top.offset > zero_tol && upper - top.offset <= rel * upper) {
+    if (top.offset > zero_tol && upper - top.offset <= rel * upper + 4.0 * rounding) {
       // Candidate convergence: certify with every facet of P (P ⊂ GWS, so the ball of radius of its
-      // nearest facet's offset is inside the GWS once the origin is strictly inside P).
-      const Hyperplane nearest = hull.NearestFacet();
-      lower = nearest.offset > zero_tol ? nearest.offset : 0.0;
-      if (lower > 0.0 && upper - lower <= rel * upper) {
-        converged = true;
+      // nearest facet's certified offset is inside the GWS once the origin is strictly inside P).
+      lower = certified_lower();
+      if (close_enough(lower)) {
+        certified = true;
         break;
       }
       refill();  // the heap missed a facet (a merge): start again from all of them
@@ -230,24 +319,24 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
   const HullSummary summary = hull.Summary();
   result.hull_vertices = summary.num_vertices;
   result.hull_facets = summary.num_facets;
-  if (!converged) {  // budget or stall: the certified lower bound of the final hull
-    const double b = summary.nearest_facet.offset;
+  if (!certified) {  // budget or stall: the certified lower bound of the final hull
+    const double b = summary.certified_inradius - rounding;
     lower = b > zero_tol ? b : 0.0;
   }
   result.weakest_direction = weakest;
+  const double certified_upper = CertifiedUpper(upper, rounding);
   if (lower > 0.0) {
-    // L ≤ Q ≤ U; when the last facet is a facet of the GWS, L and U agree up to rounding and may
-    // come out in the wrong order by an ulp: report L = U then.
-    lower = std::min(lower, upper);
+    // No clamping: L ≤ Q ≤ U holds by construction, so L > U is a defect, reported with the case.
+    CheckCertifiedBounds(lower, certified_upper, model, options);
     result.status = EpsilonStatus::kForceClosure;
     result.lower = lower;
-    result.upper = upper;
+    result.upper = certified_upper;
     result.value = lower;
-    result.converged = upper - lower <= rel * upper;
+    result.converged = close_enough(lower);
   } else {
     result.status = EpsilonStatus::kUndecided;
     result.lower = 0.0;
-    result.upper = upper;
+    result.upper = certified_upper;
     result.value = 0.0;
     result.converged = false;
   }

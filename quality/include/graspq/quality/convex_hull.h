@@ -39,7 +39,21 @@ struct HullSummary {
   Hyperplane nearest_facet;
   /// True when every facet has offset > 0 (the origin is in the interior of the hull).
   bool origin_strictly_inside = false;
+  /// min over facets of VertexOffsetBound: a lower bound, valid in floating point, on the distance
+  /// from the origin to the union of the facets' vertex polytopes (see VertexOffsetBound). When it
+  /// is > 0 the ball of this radius about the origin lies in the hull of the given points
+  /// (docs/measures.md, "Certification").
+  double certified_inradius = 0.0;
 };
+
+/// A lower bound on min over the vertices v of a facet of n̂·v (n̂ = normal/‖normal‖), computed in
+/// double with every rounding error bounded and subtracted: with `vertices` the facet's vertex
+/// coordinates (count × d, row-major) and `normal` (d values, any nonzero length), the result is ≤
+/// the exact min_v (n·v)/‖n‖, which is ≤ the distance from the origin to conv(vertices) when
+/// positive. This is the facet offset recomputed from the facet's own vertices, so that it does not
+/// depend on the plane qhull fitted after merging (a vertex may lie below that plane by up to
+/// qhull's max_outside).
+double VertexOffsetBound(const double* normal, const double* vertices, int count, int dim);
 
 /// Convex hull of the columns of `points` (d × N, d ≥ 2, N ≥ d + 1 affinely spanning R^d).
 /// Throws graspq::InputError if the sizes are wrong or a coordinate is not finite, and
@@ -72,6 +86,11 @@ class IncrementalHull {
 
   /// The facet with the smallest offset (see HullSummary::nearest_facet). O(number of facets).
   Hyperplane NearestFacet() const;
+
+  /// The facet with the smallest VertexOffsetBound, with `offset` set to that bound (the normal is
+  /// qhull's): a rigorous lower bound on the distance from the origin to the hull's boundary when
+  /// it is > 0 (docs/measures.md, "Certification"). O(number of facets × d²).
+  Hyperplane CertifiedNearestFacet() const;
 
   /// Every current facet's hyperplane. O(number of facets).
   std::vector<Hyperplane> Facets() const;

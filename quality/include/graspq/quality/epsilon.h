@@ -4,18 +4,20 @@
 /// without force closure) of GWS_S, GWS_F, GWS_U by support-function queries only — never
 /// enumerating the (m+1)^nc Minkowski points.
 ///
-/// Algorithm (docs/measures.md, "Computing Q_ε"): grow an inner polytope P ⊂ GWS from support
-/// points (qhull, incremental); query the support function along the outward normal a of P's facet
-/// nearest the origin (offset b) and add the support point s(a) until the bounds meet:
-///  - lower bound L = b, certified because P ⊂ GWS (only once the origin is strictly inside P);
-///  - upper bound U = min over queried unit directions of h(u) (the GWS lies in u·w ≤ h(u));
-///  - a direction with h(u) ≤ 0 certifies "not force closure" (the GWS lies in u·w ≤ 0);
-///  - a wrench set of rank < 6 (checked before any hull is built) is "degenerate": never force
-///  closure,
-///    Q = 0, and the certificate is a unit direction orthogonal to its span.
-/// For linear cones the GWS is a polytope and the loop ends after finitely many queries at the
-/// exact value (up to rounding); for exact cones it converges to the tolerance.
-
+/// Algorithm (docs/measures.md, "Computing Q_ε" and "Certification"): grow an inner polytope P ⊂
+/// GWS from support points (qhull, incremental); query the support function along the outward
+/// normal a of P's facet nearest the origin and add the support point s(a) until the bounds meet:
+///  - lower bound L = min over P's facets of the offset recomputed from the facet's own vertices
+///    with every rounding error bounded, less the rounding bound of the support points
+///    (SupportRoundingBound): L ≤ Q_ε of the stated wrench space, whatever qhull's merging did;
+///  - upper bound U = min over queried unit directions of h(u), plus the rounding bound;
+///  - a direction with h(u) ≤ kZeroSupportTolerance·scale certifies "not force closure" (Q ≤ U, U
+///    within the numerical zero plus rounding);
+///  - a wrench set missing a direction at the shared kDegeneracyTolerance (the rank test, or a
+///    width h(u) + h(−u) ≤ kDegeneracyTolerance·scale found while building the initial polytope)
+///    is "degenerate": Q = 0 to that tolerance, Q ≤ U, and the certificate is the thin direction.
+/// Never clamped: L > U would be a defect and throws InternalError with the whole case. The result
+/// is certified to the tolerance relative_tolerance·U + 4·rounding_allowance.
 #include <optional>
 
 #include <Eigen/Core>
@@ -59,10 +61,14 @@ const char* ToString(EpsilonStatus status);
 struct EpsilonResult {
   WrenchSpace space = WrenchSpace::kF;
   EpsilonStatus status = EpsilonStatus::kUndecided;
-  /// True when the bounds met the tolerance (always true for kNotForceClosure and kDegenerate).
+  /// True when U − L ≤ relative_tolerance·U + 4·rounding_allowance (always true for
+  /// kNotForceClosure and kDegenerate).
   bool converged = false;
-  double lower = 0.0;  ///< Certified lower bound L on Q [N] (0 unless force closure).
-  double upper = 0.0;  ///< Upper bound U on Q [N] (0 when not force closure or degenerate).
+  double lower = 0.0;  ///< Certified lower bound L ≤ Q [N] (0 unless force closure).
+  /// Certified upper bound Q ≤ U [N] for kForceClosure / kUndecided. 0 for kNotForceClosure /
+  /// kDegenerate, where Q = 0 to the status's tolerance: the certified bound there is Q ≤
+  /// certificate_support + rounding_allowance.
+  double upper = 0.0;
   double value = 0.0;  ///< The reported Q: `lower` (conservative); exactly 0 without force closure.
   /// Unit direction u along which the GWS comes closest to the origin (the query that gave
   /// `upper`); for kNotForceClosure / kDegenerate the certificate direction.
@@ -72,6 +78,8 @@ struct EpsilonResult {
   double certificate_support = 0.0;  ///< h(certificate) as computed (≤ zero_tolerance) [N].
   double zero_tolerance = 0.0;       ///< Numerical zero for h used in the certificate test [N].
   double relative_tolerance = 0.0;   ///< The tolerance used.
+  /// SupportRoundingBound of the model [N]: subtracted from `lower`, added to `upper`.
+  double rounding_allowance = 0.0;
   int rank = 0;                      ///< Rank of the wrench set (6 unless degenerate).
   int support_queries = 0;           ///< Support-function evaluations.
   int hull_vertices = 0;             ///< Vertices of the final inner polytope.
@@ -92,5 +100,17 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
 
 /// The default relative tolerance for a cone model (1e-9 linear, 1e-6 exact).
 double DefaultRelativeTolerance(ConeModel model);
+
+/// A bound [N] on the rounding error of one computed support value h(u) (‖u‖ = 1) and of one
+/// computed support point s(u) (‖s − s_exact‖) of `model`: 2·(G + 64)·eps·scale with G the number
+/// of groups (a sum of G group terms, each a product of a few dozen floating-point operations on
+/// values bounded by the group's share of WrenchSpaceModel::scale; docs/measures.md).
+double SupportRoundingBound(const WrenchSpaceModel& model);
+
+/// Throws graspq::InternalError, with every input of `model` and `options` at full precision, when
+/// the certified bounds are out of order (lower > upper): that cannot happen unless graspq has a
+/// defect, and is never hidden by clamping. Used by ComputeEpsilon; public so that it is tested.
+void CheckCertifiedBounds(double lower, double upper, const WrenchSpaceModel& model,
+                          const EpsilonOptions& options);
 
 }  // namespace graspq::quality

@@ -94,8 +94,16 @@ struct WrenchSpaceRank {
   Matrix6d principal_directions = Matrix6d::Identity();
 };
 
-/// Relative singular-value threshold below which a direction is counted as missing (rank < 6).
-inline constexpr double kRankTolerance = 1e-10;
+/// The one relative degeneracy tolerance of Q_ε: a wrench set is `degenerate` when a direction is
+/// missing from it at this level, relative to its own size. It is used by the rank test (σ_i ≤
+/// kDegeneracyTolerance·σ_max counts as missing) and by ComputeEpsilon's initial polytope (a GWS
+/// whose width h(u) + h(−u) along some direction u is ≤ kDegeneracyTolerance·scale is degenerate),
+/// so that no wrench set passes one test and fails the other (docs/measures.md, "Q_ε").
+inline constexpr double kDegeneracyTolerance = 1e-9;
+
+/// Relative singular-value threshold below which a direction is counted as missing (rank < 6):
+/// the shared kDegeneracyTolerance.
+inline constexpr double kRankTolerance = kDegeneracyTolerance;
 
 /// Rank of the GWS from the singular values of a spanning set (the cone vertices, or for an exact
 /// cone the frame columns t1, t2 (if μ > 0), n and the torsion column (if γ > 0), of each contact
