@@ -1,4 +1,4 @@
-# graspq::quality — Eigen + qhull only. Takes contacts, Jacobians and stiffness as plain values;
+# graspq::quality — Eigen + qhull + GLPK (the LP of the statics supports, behind src/lp.h) only. Takes contacts, Jacobians and stiffness as plain values;
 # never includes kinematics or objects headers.
 graspq_add_library(quality
   SOURCES
@@ -17,5 +17,9 @@ graspq_add_library(quality
     src/explicit_epsilon.cc
     src/realizable_forces.cc
     src/svd6.cc
+    src/force_limits.cc
+    src/lp_glpk.cc
+    src/statics_force_set.cc
+    src/statics_support.cc
   PUBLIC_DEPS graspq::common Eigen3::Eigen
-  PRIVATE_DEPS Qhull::qhull_r Threads::Threads)
+  PRIVATE_DEPS Qhull::qhull_r GLPK::glpk Threads::Threads)

@@ -12,6 +12,7 @@ PACKAGES=(
   liburdfdom-dev
   libcgal-dev libgmp-dev libmpfr-dev
   libqhull-dev
+  libglpk-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
   nlohmann-json3-dev

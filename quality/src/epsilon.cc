@@ -9,6 +9,7 @@
 
 #include "graspq/common/error.h"
 #include "graspq/quality/convex_hull.h"
+#include "graspq/quality/statics_force_set.h"
 #include "graspq/quality/support.h"
 #include "svd6.h"
 
@@ -51,6 +52,8 @@ const char* ToString(EpsilonStatus status) {
       return "degenerate";
     case EpsilonStatus::kUndecided:
       return "undecided";
+    case EpsilonStatus::kUnboundedForce:
+      return "unbounded_force";
   }
   return "unknown";
 }
@@ -99,6 +102,19 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
     result.certificate_support = h;
     result.weakest_direction = u;
   };
+
+  // 0. force_limits = statics (issue 22): a contact force nothing limits makes the GWS unbounded.
+  if (model.statics) {
+    for (std::size_t i = 0; i < model.statics->contact_status.size(); ++i) {
+      if (model.statics->contact_status[i] == ContactForceStatus::kUnbounded)
+        result.unbounded_contacts.push_back(static_cast<int>(i));
+    }
+    if (!result.unbounded_contacts.empty()) {
+      result.status = EpsilonStatus::kUnboundedForce;
+      result.converged = false;
+      return finish();
+    }
+  }
 
   // 1. Rank: a wrench set of rank < 6 cannot contain a 6-D ball (and qhull cannot hull it).
   const WrenchSpaceRank rank = ComputeWrenchSpaceRank(model);

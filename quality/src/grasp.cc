@@ -32,6 +32,12 @@ void Grasp::Validate() const {
                         "object.surface_radius: must be a finite number > 0, got ",
                         object->surface_radius);
   }
+  GRASPQ_THROW_UNLESS(statics.has_value() == (force_limits == ForceLimitModel::kStatics),
+                      "force_limits: '", ToString(force_limits), "' ",
+                      statics ? "given together with the hand's statics (only 'statics' uses them)"
+                              : "needs the hand's statics (hand_jacobian with joint_torque_limits "
+                                "and/or actuator efforts)");
+  if (statics) statics->Validate(static_cast<int>(contacts.size()));
   if (actuation) {
     const Eigen::MatrixXd& A = *actuation;
     const auto nc = static_cast<Eigen::Index>(contacts.size());
@@ -55,6 +61,7 @@ void Grasp::Validate() const {
 WrenchConventions ResolveConventions(const Grasp& grasp) {
   grasp.Validate();
   WrenchConventions conv;
+  conv.force_limits = grasp.force_limits;
   conv.force_bound = grasp.force_bound;
   conv.cone = grasp.cone;
   if (grasp.reference_point) {

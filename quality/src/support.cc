@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "graspq/quality/statics_force_set.h"
+
 namespace graspq::quality {
 
 ContactSupportPoint ExactContactSupport(const Eigen::Vector3d& v_C, double v_torsion,
@@ -81,6 +83,7 @@ double ContactWrenchSupport(const ContactWrenchSet& set, ConeModel model, const 
 }
 
 double EvaluateSupport(const WrenchSpaceModel& model, const Vector6d& u, Vector6d* support_point) {
+  if (model.statics) return StaticsSupport(*model.statics, u, support_point);
   const ConeModel cone = model.conventions.cone.model;
   double total = 0.0;
   Vector6d point = Vector6d::Zero();

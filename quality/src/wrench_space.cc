@@ -5,6 +5,7 @@
 
 #include "graspq/common/error.h"
 #include "graspq/quality/grasp_matrix.h"
+#include "graspq/quality/statics_force_set.h"
 #include "svd6.h"
 
 namespace graspq::quality {
@@ -109,6 +110,12 @@ WrenchSpaceModel BuildWrenchSpace(const Grasp& grasp, WrenchSpace space) {
   model.conventions = ResolveConventions(grasp);  // validates the grasp
   model.contacts = BuildContactWrenchSets(grasp, model.conventions);
   const int nc = static_cast<int>(grasp.contacts.size());
+  if (grasp.statics) {
+    model.statics =
+        BuildStaticsSpace(grasp.contacts, model.contacts, model.conventions, *grasp.statics, space);
+    model.scale = model.statics->scale;
+    return model;
+  }
   switch (space) {
     case WrenchSpace::kS: {
       ActuatorGroup all;
@@ -157,6 +164,11 @@ WrenchSpaceRank ComputeWrenchSpaceRank(const WrenchSpaceModel& model) {
     for (int j : g.contacts) reached[j] = true;
   }
   std::vector<Vector6d> columns;
+  if (model.statics) {
+    for (Eigen::Index k = 0; k < model.statics->span.cols(); ++k)
+      columns.push_back(model.statics->span.col(k));
+    std::fill(reached.begin(), reached.end(), false);  // the contacts' own sets are not used
+  }
   const bool linear = model.conventions.cone.model == ConeModel::kLinear;
   for (std::size_t j = 0; j < model.contacts.size(); ++j) {
     const ContactWrenchSet& set = model.contacts[j];
@@ -204,6 +216,9 @@ std::int64_t ExplicitPointCount(const WrenchSpaceModel& model) {
   GRASPQ_THROW_UNLESS(model.conventions.cone.model == ConeModel::kLinear,
                       "explicit method: needs a linear friction cone (an exact cone has no finite "
                       "point set); use the support-function method");
+  GRASPQ_THROW_UNLESS(!model.statics,
+                      "explicit method: force_limits statics has no finite point set here; use "
+                      "the support-function method");
   constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
   std::int64_t total = 1;
   for (const ActuatorGroup& g : model.groups) {

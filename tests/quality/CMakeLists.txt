@@ -22,3 +22,8 @@ graspq_add_test(robustness_tests
     robustness_test.cc
     golden_syngrasp_test.cc
   LIBS graspq::quality NLopt::nlopt nlohmann_json::nlohmann_json)
+
+# force_limits = statics (issue 22): invariants and a vertex-enumeration reference.
+graspq_add_test(statics_tests
+  SOURCES statics_force_set_test.cc
+  LIBS graspq::quality)

@@ -17,6 +17,7 @@
 /// exact value (up to rounding); for exact cones it converges to the tolerance.
 
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -50,9 +51,12 @@ enum class EpsilonStatus {
   /// Neither a positive lower bound nor a certificate within the query budget (only possible for
   /// exact cones with the origin on or extremely near the GWS boundary): 0 ≤ Q ≤ upper.
   kUndecided,
+  /// force_limits = statics: some contact force is limited by no joint, actuator or cap
+  /// (EpsilonResult::unbounded_contacts), so the GWS is unbounded and Q_ε is not defined; Q = 0.
+  kUnboundedForce,
 };
 
-/// "force_closure" / "not_force_closure" / "degenerate" / "undecided".
+/// "force_closure" / "not_force_closure" / "degenerate" / "undecided" / "unbounded_force".
 const char* ToString(EpsilonStatus status);
 
 /// Result of ComputeEpsilon. All wrench quantities are in N (moments divided by ρ).
@@ -78,6 +82,8 @@ struct EpsilonResult {
   int hull_facets = 0;               ///< Facets of the final inner polytope.
   double seconds = 0.0;              ///< Wall time of the computation.
   WrenchConventions conventions;     ///< Conventions the result was computed with.
+  /// kUnboundedForce: the contacts whose force nothing limits (indices into Grasp::contacts).
+  std::vector<int> unbounded_contacts;
 };
 
 /// Q_ε of GWS_space for `grasp`. Throws graspq::InputError for invalid input (Grasp::Validate,

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "graspq/quality/contact.h"
+#include "graspq/quality/force_limits.h"
 
 namespace graspq::quality {
 
@@ -67,6 +68,12 @@ struct Grasp {
   /// gives GWS_F, A = [1 … 1] gives GWS_S. Needed only for GWS_U.
   std::optional<Eigen::MatrixXd> actuation;
   std::optional<ObjectSummary> object;  ///< Set when an object is known.
+  /// Where the force bounds come from: kGiven / kPaper use Contact::max_force (the label records
+  /// which); kStatics uses `statics` (and then Contact::max_force is ignored; caps are in
+  /// HandStatics::contact_caps). Default kGiven.
+  ForceLimitModel force_limits = ForceLimitModel::kGiven;
+  /// The hand's statics; set exactly when force_limits == kStatics (force_limits.h).
+  std::optional<HandStatics> statics;
 
   /// Validates the contacts (Contact::Validate), the cone options, the reference point and torque
   /// radius (finite, ρ > 0), the object summary and the actuation matrix (shape n_a × n_c with n_a
@@ -98,6 +105,7 @@ struct WrenchConventions {
   TorqueRadiusSource torque_radius_source = TorqueRadiusSource::kMaxContactDistance;
   ForceBound force_bound = ForceBound::kNormal;
   ConeOptions cone;
+  ForceLimitModel force_limits = ForceLimitModel::kGiven;  ///< Grasp::force_limits.
 };
 
 /// Resolves the defaults of `grasp` into explicit conventions (see Grasp for the rules). Validates

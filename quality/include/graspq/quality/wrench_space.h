@@ -12,6 +12,7 @@
 /// A).
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -62,6 +63,8 @@ struct ActuatorGroup {
   std::vector<double> weights;  ///< Same size as `contacts`, each > 0.
 };
 
+struct StaticsSpace;  // statics_force_set.h
+
 /// Everything the support function and the explicit method need. Built by BuildWrenchSpace.
 struct WrenchSpaceModel {
   WrenchSpace space = WrenchSpace::kF;
@@ -71,10 +74,14 @@ struct WrenchSpaceModel {
   /// Σ over groups of the largest weighted ‖w‖ over the group's contact sets: an upper bound on ‖w‖
   /// over the GWS, used to scale numerical tolerances.
   double scale = 0.0;
+  /// force_limits = statics: the space is this (contacts keep their maps and frames; `groups` is
+  /// empty and the support is StaticsSupport). Null otherwise.
+  std::shared_ptr<const StaticsSpace> statics;
 };
 
 /// Builds the model of GWS_space for `grasp`. Throws graspq::InputError like Grasp::Validate, and
-/// if space == kU and the grasp has no actuation matrix.
+/// if space == kU and the grasp has no actuation matrix (unless force_limits is statics, where the
+/// statics define every space: statics_force_set.h).
 WrenchSpaceModel BuildWrenchSpace(const Grasp& grasp, WrenchSpace space);
 
 /// The wrench sets of `grasp`'s contacts under resolved conventions (used by BuildWrenchSpace).

@@ -1,0 +1,432 @@
+// Tests of force_limits = statics (statics_force_set.h, force_limits.h): invariants on seeded random
+// grasps and an independent reference (vertex enumeration of each group's force polytope, explicit
+// hull of the Minkowski sum).
+#include "graspq/quality/statics_force_set.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "graspq/common/error.h"
+#include "graspq/quality/convex_hull.h"
+#include "graspq/quality/epsilon.h"
+#include "graspq/quality/grasp_matrix.h"
+#include "graspq/quality/realizable_forces.h"
+#include "graspq/quality/support.h"
+
+namespace graspq::quality {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A random hand grasp: `fingers` fingers of `joints` joints each (finger f moves joints
+// [f·joints, (f+1)·joints)), contacts on a unit sphere with normals tilted from radial.
+struct Case {
+  std::vector<Contact> contacts;
+  std::vector<int> finger;  // finger of each contact
+  std::vector<Eigen::MatrixXd> jacobians;
+  int fingers = 0;
+  int joints = 0;
+};
+
+Case RandomCase(std::mt19937& rng, int fingers, int joints, int per_finger) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.3, 1.0);
+  Case c;
+  c.fingers = fingers;
+  c.joints = joints;
+  const int nq = fingers * joints;
+  for (int f = 0; f < fingers; ++f) {
+    for (int k = 0; k < per_finger; ++k) {
+      Eigen::Vector3d p(g(rng), g(rng), g(rng));
+      p.normalize();
+      Eigen::Vector3d n = -p + 0.3 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      Contact contact;
+      contact.p_WC = p;
+      contact.n_WC = n.normalized();
+      contact.friction = 0.5;
+      contact.finger = "f" + std::to_string(f);
+      contact.link = contact.finger + "_c" + std::to_string(k);
+      c.contacts.push_back(contact);
+      c.finger.push_back(f);
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, nq);
+      for (int q = 0; q < joints; ++q) {
+        J.col(f * joints + q) = Eigen::Vector3d(g(rng), g(rng), g(rng)) * u(rng) * 0.1;
+      }
+      c.jacobians.push_back(J);
+    }
+  }
+  return c;
+}
+
+constexpr double kCap = 3.0;  // per-link cap [N]: bounds the forces the links' structure resists
+
+// Independent joints with the given limits, every link capped at kCap.
+HandStatics JointStatics(const Case& c, const Eigen::VectorXd& limits) {
+  HandStatics s;
+  s.jacobians = c.jacobians;
+  s.joint_torque_limits = limits;
+  s.contact_caps = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(c.contacts.size()), kCap);
+  return s;
+}
+
+// One adaptive tendon per finger: τ_finger = r·t, |t| ≤ effort (ratios r = 1, 0.7, 0.5, ...).
+HandStatics TendonStatics(const Case& c, const Eigen::VectorXd& limits, double effort) {
+  HandStatics s = JointStatics(c, limits);
+  const int nq = c.fingers * c.joints;
+  s.transmission = Eigen::MatrixXd::Zero(nq, c.fingers);
+  for (int f = 0; f < c.fingers; ++f) {
+    for (int q = 0; q < c.joints; ++q) s.transmission(f * c.joints + q, f) = 1.0 / (1.0 + 0.4 * q);
+  }
+  s.effort_lower = Eigen::VectorXd::Constant(c.fingers, -effort);
+  s.effort_upper = Eigen::VectorXd::Constant(c.fingers, effort);
+  return s;
+}
+
+Grasp StaticsGrasp(const Case& c, const HandStatics& s, int edges) {
+  Grasp grasp;
+  grasp.contacts = c.contacts;
+  grasp.cone.edges = edges;
+  grasp.reference_point = Eigen::Vector3d::Zero();
+  grasp.torque_radius = 1.0;
+  grasp.force_limits = ForceLimitModel::kStatics;
+  grasp.statics = s;
+  return grasp;
+}
+
+double Q(const Grasp& grasp, WrenchSpace space) {
+  const EpsilonResult r = ComputeEpsilon(grasp, space);
+  EXPECT_TRUE(r.status == EpsilonStatus::kForceClosure || r.status == EpsilonStatus::kNotForceClosure ||
+              r.status == EpsilonStatus::kDegenerate)
+      << ToString(r.status);
+  if (r.status == EpsilonStatus::kForceClosure) {
+    EXPECT_TRUE(r.converged);
+  }
+  return r.value;
+}
+
+// Splits contact i into k coincident copies (same point, normal, Jacobian).
+Case Split(const Case& c, int i, int k) {
+  Case out = c;
+  for (int r = 1; r < k; ++r) {
+    out.contacts.push_back(c.contacts[i]);
+    out.finger.push_back(c.finger[i]);
+    out.jacobians.push_back(c.jacobians[i]);
+  }
+  return out;
+}
+
+Case ForceClosureCase(std::uint32_t seed, int fingers, int joints, int per_finger, int edges) {
+  std::mt19937 rng(seed);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    Case c = RandomCase(rng, fingers, joints, per_finger);
+    const Grasp g = StaticsGrasp(c, JointStatics(c, Eigen::VectorXd::Ones(fingers * joints)), edges);
+    if (ComputeEpsilon(g, WrenchSpace::kS).status == EpsilonStatus::kForceClosure) return c;
+  }
+  ADD_FAILURE() << "no force-closure case for seed " << seed;
+  return {};
+}
+
+TEST(StaticsForceSet, CoincidentCopiesChangeNoMeasure) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    const Case c = ForceClosureCase(seed, 3, 3, 2, 6);
+    const Eigen::VectorXd limits = Eigen::VectorXd::LinSpaced(9, 0.5, 2.0);
+    for (int k : {2, 4}) {
+      const Case split = Split(Split(c, 0, k), 3, k);
+      for (bool tendon : {false, true}) {
+        auto statics = [&](const Case& cc) {
+          return tendon ? TendonStatics(cc, limits, 0.8) : JointStatics(cc, limits);
+        };
+        for (WrenchSpace space : {WrenchSpace::kS, WrenchSpace::kF, WrenchSpace::kU}) {
+          const double q1 = Q(StaticsGrasp(c, statics(c), 6), space);
+          const double qk = Q(StaticsGrasp(split, statics(split), 6), space);
+          // An adaptive finger balances only some directions of force (Jᵀf ∈ span r): Q_S and Q_U
+          // may be 0 there; with independent joints every space is force closure.
+          if (!tendon || space == WrenchSpace::kF) {
+            ASSERT_GT(q1, 0.0) << "seed " << seed << " " << MeasureName(space);
+          }
+          EXPECT_NEAR(qk, q1, 1e-9 * q1)
+              << "seed " << seed << " k " << k << " tendon " << tendon << " " << MeasureName(space);
+        }
+      }
+    }
+  }
+}
+
+TEST(StaticsForceSet, PaperScalarIsDividedByCopiesButStaticsIsNot) {
+  // Reproduces the issue: the paper's per-finger scalar under the union of GWS_S falls with copies.
+  const Case c = ForceClosureCase(4, 3, 3, 1, 8);
+  const Eigen::VectorXd limits = Eigen::VectorXd::Ones(9);
+  auto paper_qs = [&](const Case& cc) {
+    Grasp g;
+    g.contacts = cc.contacts;
+    g.reference_point = Eigen::Vector3d::Zero();
+    g.torque_radius = 1.0;
+    g.force_limits = ForceLimitModel::kPaper;
+    ApplyRealizableForces(ComputeRealizableForces(cc.contacts, cc.jacobians, limits), &g.contacts);
+    return ComputeEpsilon(g, WrenchSpace::kS).value;
+  };
+  const Case split = Split(Split(Split(c, 0, 2), 1, 2), 2, 2);
+  EXPECT_LT(paper_qs(split), 0.75 * paper_qs(c));
+  const double s1 = Q(StaticsGrasp(c, JointStatics(c, limits), 8), WrenchSpace::kS);
+  const double s2 = Q(StaticsGrasp(split, JointStatics(split, limits), 8), WrenchSpace::kS);
+  EXPECT_NEAR(s2, s1, 1e-9 * s1);
+}
+
+TEST(StaticsForceSet, AddingAContactNeverLowersQAndSpacesNest) {
+  for (std::uint32_t seed : {5u, 6u, 7u, 8u}) {
+    const Case c = ForceClosureCase(seed, 3, 2, 2, 5);
+    std::mt19937 rng(seed + 100);
+    Case more = RandomCase(rng, 3, 2, 1);  // one more contact per finger, same joint layout
+    Case bigger = c;
+    for (std::size_t i = 0; i < more.contacts.size(); ++i) {
+      bigger.contacts.push_back(more.contacts[i]);
+      bigger.finger.push_back(more.finger[i]);
+      bigger.jacobians.push_back(more.jacobians[i]);
+    }
+    const Eigen::VectorXd limits = Eigen::VectorXd::LinSpaced(6, 0.7, 1.5);
+    std::vector<double> before;
+    for (WrenchSpace space : {WrenchSpace::kS, WrenchSpace::kU, WrenchSpace::kF}) {
+      const double q0 = Q(StaticsGrasp(c, TendonStatics(c, limits, 0.5), 5), space);
+      const double q1 = Q(StaticsGrasp(bigger, TendonStatics(bigger, limits, 0.5), 5), space);
+      EXPECT_GE(q1, q0 * (1.0 - 1e-9)) << "seed " << seed << " " << MeasureName(space);
+      before.push_back(q0);
+    }
+    EXPECT_LE(before[0], before[1] * (1.0 + 1e-9)) << "Q_S <= Q_U, seed " << seed;
+    EXPECT_LE(before[1], before[2] * (1.0 + 1e-9)) << "Q_U <= Q_F, seed " << seed;
+  }
+}
+
+// ---- Independent reference: vertices of each group's force polytope by brute force. ----
+
+// Polytope {x ∈ R^n : A_in x ≤ b_in, A_eq x = 0}; vertices by trying every set of n − rank(A_eq)
+// active inequalities.
+std::vector<Eigen::VectorXd> Vertices(const Eigen::MatrixXd& A_in, const Eigen::VectorXd& b_in,
+                                      const Eigen::MatrixXd& A_eq) {
+  const int n = static_cast<int>(A_in.cols());
+  const int m = static_cast<int>(A_in.rows());
+  const int need = n - static_cast<int>(A_eq.rows());
+  std::vector<Eigen::VectorXd> out;
+  std::vector<int> pick(static_cast<std::size_t>(need));
+  for (int i = 0; i < need; ++i) pick[i] = i;
+  if (need > m) return out;
+  while (true) {
+    Eigen::MatrixXd M(A_eq.rows() + need, n);
+    Eigen::VectorXd rhs(A_eq.rows() + need);
+    M.topRows(A_eq.rows()) = A_eq;
+    rhs.head(A_eq.rows()).setZero();
+    for (int i = 0; i < need; ++i) {
+      M.row(A_eq.rows() + i) = A_in.row(pick[i]);
+      rhs[A_eq.rows() + i] = b_in[pick[i]];
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+    if (lu.rank() == n) {
+      const Eigen::VectorXd x = lu.solve(rhs);
+      if (((A_in * x).array() <= b_in.array() + 1e-10).all()) out.push_back(x);
+    }
+    int i = need - 1;
+    while (i >= 0 && pick[i] == m - need + i) --i;
+    if (i < 0) break;
+    ++pick[i];
+    for (int j = i + 1; j < need; ++j) pick[j] = pick[j - 1] + 1;
+  }
+  return out;
+}
+
+// Wrench vertices of one finger's force set (contacts `mine`): variables (λ, t) with f_i = Σ λ e,
+// λ ≥ 0, |Jᵀf| ≤ τ̄ and, with a tendon, Jᵀf = r t, |t| ≤ effort.
+std::vector<Vector6d> FingerWrenchVertices(const Case& c, const std::vector<int>& mine,
+                                           const Eigen::VectorXd& limits, bool tendon,
+                                           double effort, int edges,
+                                           const WrenchConventions& conv) {
+  const int f = c.finger[mine[0]];
+  const int nl = edges * static_cast<int>(mine.size());
+  const int n = nl + (tendon ? 1 : 0);
+  std::vector<Eigen::Vector3d> e;
+  std::vector<Vector6d> w;
+  Eigen::MatrixXd tau(c.joints, n);
+  tau.setZero();
+  for (int i : mine) {
+    const Eigen::Matrix3d R = ContactFrame(c.contacts[i]);
+    for (int k = 0; k < edges; ++k) {
+      const double th = 2.0 * M_PI * k / edges;
+      const Eigen::Vector3d ek =
+          R.col(2) + c.contacts[i].friction * (std::cos(th) * R.col(0) + std::sin(th) * R.col(1));
+      Vector6d wk;
+      wk << ek, (c.contacts[i].p_WC - conv.reference_point).cross(ek) / conv.torque_radius;
+      w.push_back(wk);
+      for (int q = 0; q < c.joints; ++q)
+        tau(q, static_cast<int>(e.size())) = c.jacobians[i].col(f * c.joints + q).dot(ek);
+      e.push_back(ek);
+    }
+  }
+  std::vector<Eigen::RowVectorXd> rows;
+  std::vector<double> rhs;
+  for (int j = 0; j < nl; ++j) {
+    rows.push_back(-Eigen::RowVectorXd::Unit(n, j));
+    rhs.push_back(0.0);
+  }
+  for (std::size_t c_i = 0; c_i < mine.size(); ++c_i) {  // the cap of each contact's link
+    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+    r.segment(static_cast<Eigen::Index>(c_i) * edges, edges).setOnes();
+    rows.push_back(r);
+    rhs.push_back(kCap);
+  }
+  for (int q = 0; q < c.joints; ++q) {
+    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+    r.head(nl) = tau.row(q).head(nl);
+    rows.push_back(r);
+    rhs.push_back(limits[f * c.joints + q]);
+    rows.push_back(-r);
+    rhs.push_back(limits[f * c.joints + q]);
+  }
+  Eigen::MatrixXd A_eq(0, n);
+  if (tendon) {
+    rows.push_back(Eigen::RowVectorXd::Unit(n, nl));
+    rhs.push_back(effort);
+    rows.push_back(-Eigen::RowVectorXd::Unit(n, nl));
+    rhs.push_back(effort);
+    A_eq.resize(c.joints, n);
+    for (int q = 0; q < c.joints; ++q) {
+      A_eq.row(q).head(nl) = tau.row(q).head(nl);
+      A_eq(q, nl) = -1.0 / (1.0 + 0.4 * q);
+    }
+  }
+  Eigen::MatrixXd A_in(static_cast<Eigen::Index>(rows.size()), n);
+  Eigen::VectorXd b_in(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    A_in.row(static_cast<Eigen::Index>(r)) = rows[r];
+    b_in[static_cast<Eigen::Index>(r)] = rhs[r];
+  }
+  std::vector<Vector6d> out;
+  for (const Eigen::VectorXd& x : Vertices(A_in, b_in, A_eq)) {
+    Vector6d sum = Vector6d::Zero();
+    for (int j = 0; j < nl; ++j) sum += x[j] * w[j];
+    out.push_back(sum);
+  }
+  return out;
+}
+
+double HullQ(const std::vector<Vector6d>& pts) {
+  Eigen::MatrixXd M(6, static_cast<Eigen::Index>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) M.col(static_cast<Eigen::Index>(i)) = pts[i];
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
+  const Eigen::VectorXd sv = svd.singularValues();
+  if (sv.size() < 6 || sv[5] <= 1e-10 * sv[0]) return 0.0;  // flat: no ball inside
+  return std::max(0.0, ComputeHull(M).nearest_facet.offset);
+}
+
+double ReferenceQ(const Case& c, const Eigen::VectorXd& limits, bool tendon, double effort,
+                  int edges, WrenchSpace space, const WrenchConventions& conv) {
+  std::vector<std::vector<Vector6d>> groups;
+  if (space == WrenchSpace::kS) {
+    std::vector<Vector6d> all{Vector6d::Zero()};
+    for (int i = 0; i < static_cast<int>(c.contacts.size()); ++i) {
+      for (const Vector6d& v : FingerWrenchVertices(c, {i}, limits, tendon, effort, edges, conv))
+        all.push_back(v);
+    }
+    return HullQ(all);
+  }
+  for (int f = 0; f < c.fingers; ++f) {
+    std::vector<int> mine;
+    for (int i = 0; i < static_cast<int>(c.contacts.size()); ++i) {
+      if (c.finger[i] == f) mine.push_back(i);
+    }
+    groups.push_back(FingerWrenchVertices(c, mine, limits, tendon && space == WrenchSpace::kU,
+                                          effort, edges, conv));
+  }
+  std::vector<Vector6d> sum{Vector6d::Zero()};
+  for (const auto& g : groups) {
+    std::vector<Vector6d> next;
+    for (const Vector6d& a : sum) {
+      for (const Vector6d& b : g) next.push_back(a + b);
+    }
+    sum = std::move(next);
+  }
+  return HullQ(sum);
+}
+
+TEST(StaticsForceSet, MatchesVertexEnumerationOfTheForcePolytopes) {
+  const int edges = 3;
+  int compared = 0;
+  for (std::uint32_t seed : {11u, 12u}) {
+    const Case c = ForceClosureCase(seed, 2, 2, 2, edges);  // nc = 4
+    const Eigen::VectorXd limits(Eigen::Vector4d(1.0, 0.6, 0.8, 1.2));
+    for (bool tendon : {false, true}) {
+      const HandStatics s = tendon ? TendonStatics(c, limits, 0.4) : JointStatics(c, limits);
+      const Grasp grasp = StaticsGrasp(c, s, edges);
+      const WrenchConventions conv = ResolveConventions(grasp);
+      for (WrenchSpace space : {WrenchSpace::kS, WrenchSpace::kF, WrenchSpace::kU}) {
+        const double q = Q(grasp, space);
+        const double ref = ReferenceQ(c, limits, tendon, 0.4, edges, space, conv);
+        EXPECT_NEAR(q, ref, 1e-9 * std::max(ref, 1e-3))
+            << "seed " << seed << " tendon " << tendon << " " << MeasureName(space);
+        compared += ref > 0.0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GE(compared, 4);  // the comparison is not vacuous
+}
+
+TEST(StaticsForceSet, SupportIsCertified) {
+  const Case c = ForceClosureCase(21, 3, 3, 2, 6);
+  const Eigen::VectorXd limits = Eigen::VectorXd::LinSpaced(9, 0.5, 2.0);
+  const Grasp grasp = StaticsGrasp(c, TendonStatics(c, limits, 0.6), 6);
+  const WrenchSpaceModel model = BuildWrenchSpace(grasp, WrenchSpace::kU);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int t = 0; t < 200; ++t) {
+    Vector6d u;
+    for (int k = 0; k < 6; ++k) u[k] = g(rng);
+    u.normalize();
+    Vector6d p;
+    const double h = EvaluateSupport(model, u, &p);
+    EXPECT_GE(h, u.dot(p) - 1e-15 * model.scale);
+    EXPECT_LE(h - u.dot(p), 1e-9 * model.scale);  // the bound is tight at an LP optimum
+  }
+}
+
+TEST(StaticsForceSet, UnboundedContactIsANamedStatus) {
+  Case c = ForceClosureCase(31, 3, 2, 1, 6);
+  c.jacobians[1].setZero();  // moved by no joint (a palm contact)
+  Grasp grasp = StaticsGrasp(c, JointStatics(c, Eigen::VectorXd::Ones(6)), 6);
+  grasp.statics->contact_caps[1] = kInf;
+  const EpsilonResult r = ComputeEpsilon(grasp, WrenchSpace::kU);
+  EXPECT_EQ(r.status, EpsilonStatus::kUnboundedForce);
+  EXPECT_EQ(r.unbounded_contacts, std::vector<int>{1});
+  EXPECT_EQ(r.value, 0.0);
+  EXPECT_STREQ(ToString(r.status), "unbounded_force");
+  grasp.statics->contact_caps = Eigen::Vector3d(kInf, 2.0, kInf);  // a cap bounds it
+  EXPECT_EQ(ComputeEpsilon(grasp, WrenchSpace::kU).status, EpsilonStatus::kForceClosure);
+}
+
+TEST(StaticsForceSet, BadInputNamesTheField) {
+  const Case c = ForceClosureCase(41, 2, 2, 2, 6);
+  ASSERT_EQ(c.contacts.size(), 4u);
+  Grasp grasp = StaticsGrasp(c, JointStatics(c, Eigen::VectorXd::Ones(4)), 6);
+  grasp.statics->jacobians[1].resize(3, 3);
+  try {
+    ComputeEpsilon(grasp, WrenchSpace::kF);
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("statics.jacobians[1]: expected 3 x 4, got 3 x 3"),
+              std::string::npos)
+        << e.what();
+  }
+  Grasp missing = StaticsGrasp(c, JointStatics(c, Eigen::VectorXd::Ones(4)), 6);
+  missing.statics.reset();
+  EXPECT_THROW(ComputeEpsilon(missing, WrenchSpace::kF), InputError);
+  Grasp exact = StaticsGrasp(c, JointStatics(c, Eigen::VectorXd::Ones(4)), 6);
+  exact.cone.model = ConeModel::kExact;
+  EXPECT_THROW(ComputeEpsilon(exact, WrenchSpace::kF), InputError);
+  EXPECT_EQ(ParseForceLimitModel("statics"), ForceLimitModel::kStatics);
+  EXPECT_EQ(ParseForceLimitModel("Statics"), std::nullopt);
+}
+
+}  // namespace
+}  // namespace graspq::quality
