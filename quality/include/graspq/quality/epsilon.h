@@ -19,6 +19,7 @@
 /// Never clamped: L > U would be a defect and throws InternalError with the whole case. The result
 /// is certified to the tolerance relative_tolerance·U + 4·rounding_allowance.
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -52,9 +53,12 @@ enum class EpsilonStatus {
   /// Neither a positive lower bound nor a certificate within the query budget (only possible for
   /// exact cones with the origin on or extremely near the GWS boundary): 0 ≤ Q ≤ upper.
   kUndecided,
+  /// force_limits = statics: some contact force is limited by no joint, actuator or cap
+  /// (EpsilonResult::unbounded_contacts), so the GWS is unbounded and Q_ε is not defined; Q = 0.
+  kUnboundedForce,
 };
 
-/// "force_closure" / "not_force_closure" / "degenerate" / "undecided".
+/// "force_closure" / "not_force_closure" / "degenerate" / "undecided" / "unbounded_force".
 const char* ToString(EpsilonStatus status);
 
 /// Result of ComputeEpsilon. All wrench quantities are in N (moments divided by ρ).
@@ -86,6 +90,8 @@ struct EpsilonResult {
   int hull_facets = 0;               ///< Facets of the final inner polytope.
   double seconds = 0.0;              ///< Wall time of the computation.
   WrenchConventions conventions;     ///< Conventions the result was computed with.
+  /// kUnboundedForce: the contacts whose force nothing limits (indices into Grasp::contacts).
+  std::vector<int> unbounded_contacts;
 };
 
 /// Q_ε of GWS_space for `grasp`. Throws graspq::InputError for invalid input (Grasp::Validate,
