@@ -8,6 +8,7 @@ graspq_add_test(quality_tests
     wrench_space_test.cc
     support_test.cc
     epsilon_test.cc
+    epsilon_adversarial_test.cc
     explicit_epsilon_test.cc
     realizable_forces_test.cc
   LIBS graspq::quality nlohmann_json::nlohmann_json Threads::Threads)
@@ -22,3 +23,10 @@ graspq_add_test(robustness_tests
     robustness_test.cc
     golden_syngrasp_test.cc
   LIBS graspq::quality NLopt::nlopt nlohmann_json::nlohmann_json)
+
+# Exact-arithmetic oracle for Q_ε (CGAL's d-dimensional hull with a rational kernel). CGAL stays in
+# this one translation unit and this one executable (~45 s / 1.6 GB to compile); the cases are small
+# enough to run in seconds, also under the sanitizers.
+graspq_add_test(quality_exact_oracle_tests
+  SOURCES epsilon_exact_oracle_test.cc
+  LIBS graspq::quality CGAL::CGAL)
