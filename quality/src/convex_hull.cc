@@ -101,7 +101,12 @@ int GuardedAddPoint(qhT* qh, double* point, int* added) {
 
 }  // namespace
 
-double VertexOffsetBound(const double* normal, const double* vertices, int count, int dim) {
+namespace {
+
+// VertexOffsetBound over `count` vertices whose coordinates vertex(i) returns (a pointer to d
+// values), so that qhull's vertex sets are read in place.
+template <typename VertexAt>
+double VertexOffsetBoundOf(const double* normal, int count, int dim, const VertexAt& vertex) {
   // Rounding model (IEEE double, round to nearest, unit roundoff u = eps/2): a computed sum of d
   // products is within γ_d·Σ|n_k v_k| of the exact one, γ_d = d·u/(1 − d·u) < (d + 1)·u; the
   // computed Σ|n_k v_k| and ‖n‖ are within (d + 1)·u relative of theirs. The slack below uses
@@ -114,12 +119,13 @@ double VertexOffsetBound(const double* normal, const double* vertices, int count
   if (!(norm > 0.0) || count <= 0) return -std::numeric_limits<double>::infinity();
   double lowest = std::numeric_limits<double>::infinity();
   for (int i = 0; i < count; ++i) {
-    const double* v = vertices + static_cast<std::size_t>(i) * dim;
+    const double* v = vertex(i);
     double dot = 0.0;
     double magnitude = 0.0;
     for (int k = 0; k < dim; ++k) {
-      dot += normal[k] * v[k];
-      magnitude += std::abs(normal[k] * v[k]);
+      const double p = normal[k] * v[k];
+      dot += p;
+      magnitude += std::abs(p);
     }
     lowest = std::min(lowest, dot - factor * magnitude);
   }
@@ -127,6 +133,14 @@ double VertexOffsetBound(const double* normal, const double* vertices, int count
   const double bound =
       lowest > 0.0 ? lowest / (norm * (1.0 + factor)) : lowest / (norm * (1.0 - factor));
   return bound > 0.0 ? bound * (1.0 - 2.0 * kEps) : bound * (1.0 + 2.0 * kEps);
+}
+
+}  // namespace
+
+double VertexOffsetBound(const double* normal, const double* vertices, int count, int dim) {
+  return VertexOffsetBoundOf(normal, count, dim, [&](int i) {
+    return vertices + static_cast<std::size_t>(i) * dim;
+  });
 }
 
 struct IncrementalHull::Impl {
@@ -189,18 +203,13 @@ struct IncrementalHull::Impl {
     Hyperplane best;
     best.normal = Eigen::VectorXd::Zero(dim);
     best.offset = std::numeric_limits<double>::infinity();
-    std::vector<double> coords;
     facetT* facet;
     FORALLfacet_(qh->facet_list) {
       if (facet->visible || facet->normal == nullptr) continue;
-      coords.clear();
-      vertexT* vertex;
-      vertexT** vertexp;
-      FOREACHvertex_(facet->vertices) {
-        coords.insert(coords.end(), vertex->point, vertex->point + dim);
-      }
-      const int count = static_cast<int>(coords.size()) / dim;
-      const double bound = VertexOffsetBound(facet->normal, coords.data(), count, dim);
+      auto** vertices = reinterpret_cast<vertexT**>(&facet->vertices->e[0].p);
+      const int count = qh_setsize(qh, facet->vertices);
+      const double bound = VertexOffsetBoundOf(facet->normal, count, dim,
+                                               [&](int i) -> const double* { return vertices[i]->point; });
       if (bound < best.offset) {
         best.offset = bound;
         for (int k = 0; k < dim; ++k) best.normal[k] = facet->normal[k];
@@ -209,7 +218,7 @@ struct IncrementalHull::Impl {
     return best;
   }
 
-  HullSummary Summarize() const {
+  HullSummary Summarize(bool certified) const {
     HullSummary s;
     s.dimension = dim;
     s.num_points = qh->num_points + qh_setsize(qh, qh->other_points);
@@ -217,7 +226,7 @@ struct IncrementalHull::Impl {
     s.num_facets = qh->num_facets;
     s.nearest_facet = Nearest();
     s.origin_strictly_inside = s.nearest_facet.offset > 0.0;
-    s.certified_inradius = CertifiedNearest().offset;
+    if (certified) s.certified_inradius = CertifiedNearest().offset;
     return s;
   }
 };
@@ -324,7 +333,11 @@ std::vector<Hyperplane> IncrementalHull::TakeNewFacets() {
   return out;
 }
 
-HullSummary IncrementalHull::Summary() const { return impl_->Summarize(); }
+HullSummary IncrementalHull::Summary() const { return impl_->Summarize(true); }
+
+int IncrementalHull::num_vertices() const { return impl_->qh->num_vertices; }
+
+int IncrementalHull::num_facets() const { return impl_->qh->num_facets; }
 
 HullSummary ComputeHull(const Eigen::MatrixXd& points) {
   IncrementalHull hull(points);

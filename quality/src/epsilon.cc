@@ -290,9 +290,8 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
     if (stale(top)) continue;
     const Vector6d a = top.normal.normalized();
     if (query(a, &s)) {
-      const HullSummary summary = hull.Summary();
-      result.hull_vertices = summary.num_vertices;
-      result.hull_facets = summary.num_facets;
+      result.hull_vertices = hull.num_vertices();
+      result.hull_facets = hull.num_facets();
       return finish();
     }
     if (top.offset > zero_tol && upper - top.offset <= rel * upper + 4.0 * rounding) {
@@ -316,13 +315,9 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
     points.push_back(s);
     hull.VisitNewFacets(push);
   }
-  const HullSummary summary = hull.Summary();
-  result.hull_vertices = summary.num_vertices;
-  result.hull_facets = summary.num_facets;
-  if (!certified) {  // budget or stall: the certified lower bound of the final hull
-    const double b = summary.certified_inradius - rounding;
-    lower = b > zero_tol ? b : 0.0;
-  }
+  result.hull_vertices = hull.num_vertices();
+  result.hull_facets = hull.num_facets();
+  if (!certified) lower = certified_lower();  // budget or stall: the final hull's bound
   result.weakest_direction = weakest;
   const double certified_upper = CertifiedUpper(upper, rounding);
   if (lower > 0.0) {

@@ -108,8 +108,14 @@ class IncrementalHull {
   /// so callers that need every facet (to certify a bound) use Facets() or NearestFacet().
   std::vector<Hyperplane> TakeNewFacets();
 
-  /// Current counts and nearest facet.
+  /// Current counts, nearest facet and certified inradius (O(number of facets × d²)).
   HullSummary Summary() const;
+
+  /// Current number of vertices (O(1)).
+  int num_vertices() const;
+
+  /// Current number of facets (O(1)).
+  int num_facets() const;
 
   /// Dimension d.
   int dimension() const;
