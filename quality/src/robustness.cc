@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "graspq/common/error.h"
+#include "graspq/common/parallel.h"
 #include "graspq/quality/grasp_matrix.h"
 
 namespace graspq::quality {
@@ -706,31 +707,6 @@ struct Leaf {
   double bound;  // valid upper bound on the leaf's PCR
 };
 
-// Runs f(i) for i in [0, n) on `threads` threads (static interleaved split); rethrows the first error.
-void ParallelFor(int n, int threads, const std::function<void(int)>& f) {
-  if (threads <= 1 || n <= 1) {
-    for (int i = 0; i < n; ++i) f(i);
-    return;
-  }
-  const int workers = std::min(threads, n);
-  std::exception_ptr error;
-  std::mutex mu;
-  std::vector<std::thread> pool;
-  pool.reserve(workers);
-  for (int t = 0; t < workers; ++t) {
-    pool.emplace_back([&, t]() {
-      try {
-        for (int i = t; i < n; i += workers) f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-}
-
 class PgrSearch {
  public:
   PgrSearch(const RobustnessModel& model, const PgrOptions& opt)
@@ -926,7 +902,7 @@ class PgrSearch {
       const double best_at_start = best_value_;
       std::vector<PcrResult> out(n);
       std::vector<char> solved(n, 0), pruned(n, 0);
-      ParallelFor(static_cast<int>(n), opt_.threads, [&](int k) {
+      ParallelFor(n, opt_.threads, [&](std::size_t k, int) {
         const Leaf& leaf = leaves[pos + k];
         if (leaf.bound < best_at_start) {
           pruned[k] = 1;

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <functional>
 
+#include "graspq/common/parallel.h"
+
 namespace graspq::planner {
 
 /// A 32-bit seed for stream `stream`, item `index` of a run seeded with `seed`. Pure function of its
@@ -18,11 +20,7 @@ std::uint32_t DeriveSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t 
 /// std::thread::hardware_concurrency() (at least 1). Throws InputError if requested < 0.
 int ResolveThreads(int requested);
 
-/// Runs body(index, worker) exactly once for every index in [0, n), on min(threads, n) worker threads
-/// (worker in [0, threads), usable to pick per-thread scratch). Indices are handed out in increasing
-/// order from a shared counter. When `body` throws, no further indices are started, all workers are
-/// joined and the exception of the lowest failing index is rethrown. threads ≤ 1 runs inline.
-/// `body` must be safe to call concurrently for different indices.
-void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t index, int worker)>& body);
+/// The shared parallel for-loop (graspq/common/parallel.h), also used by quality's PGR search.
+using graspq::ParallelFor;
 
 }  // namespace graspq::planner
