@@ -41,6 +41,7 @@ find_package(NLopt REQUIRED CONFIG)                # NLopt::nlopt
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED CONFIG)             # assimp::assimp: COLLADA meshes (objects/src/assimp_reader.cc)
 find_package(Threads REQUIRED)
 
 # OMPL 1.5.2 ships no imported target: wrap it once here.

@@ -9,6 +9,9 @@ add_library(graspq_app STATIC
   commands/score.cc
   commands/object.cc
   commands/hand.cc
+  commands/hand_options.cc
+  commands/hand_init.cc
+  commands/tool_frame.cc
   commands/study.cc
   commands/compare_actuation.cc
   commands/rank.cc

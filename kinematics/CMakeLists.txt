@@ -7,6 +7,8 @@ graspq_add_library(kinematics
     src/backend.cc
     src/hand_model.cc
     src/urdf_loader.cc
+    src/resource_uri.cc
+    src/sidecar_draft.cc
     src/sidecar.cc
     src/forward_kinematics.cc
     src/jacobian.cc

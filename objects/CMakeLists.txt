@@ -7,13 +7,14 @@ graspq_add_library(objects
     src/cgal_backend.cc
     src/cgal_boolean.cc
     src/mesh_io.cc
+    src/assimp_reader.cc
     src/validation.cc
     src/mass_properties.cc
     src/surface_bvh.cc
     src/object_model.cc
     src/primitives.cc
   PUBLIC_DEPS graspq::common Eigen3::Eigen fcl
-  PRIVATE_DEPS CGAL::CGAL)
+  PRIVATE_DEPS CGAL::CGAL assimp::assimp)
 
 # Writes the bundled objects of data/objects (not installed): graspq_generate_objects <dir>.
 add_executable(graspq_generate_objects tools/generate_objects.cc)

@@ -17,6 +17,7 @@ PACKAGES=(
   nlohmann-json3-dev
   libcli11-dev
   libyaml-cpp-dev
+  libassimp-dev
   libcgal-demo
   assimp-testmodels
   gnuplot-nox

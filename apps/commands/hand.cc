@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/hand_init.h"
+#include "commands/hand_options.h"
 #include "graspq/common/error.h"
 #include "graspq/kinematics/kinematics.h"
 #include "io/output.h"
@@ -46,10 +48,9 @@ const nlohmann::json kUnits = {{"length", "m"},
                                {"force", "N"},
                                {"unlimited", "null"}};
 
-kinematics::HandModel Load(const std::string& urdf, const std::string& sidecar) {
-  kinematics::LoadOptions options;
-  options.sidecar_path = sidecar;
-  return kinematics::LoadHand(urdf, options);
+kinematics::HandModel Load(const std::string& urdf, const std::string& sidecar,
+                           const std::vector<std::string>& package_path) {
+  return kinematics::LoadHand(urdf, HandLoadOptions(sidecar, package_path));
 }
 
 nlohmann::json ShapeJson(const kinematics::CollisionShape& s) {
@@ -61,7 +62,11 @@ nlohmann::json ShapeJson(const kinematics::CollisionShape& s) {
     case kinematics::ShapeType::kBox: j["size"] = Vec(s.box_size); break;
     case kinematics::ShapeType::kCylinder: j["radius"] = s.radius; j["length"] = s.length; break;
     case kinematics::ShapeType::kSphere: j["radius"] = s.radius; break;
-    case kinematics::ShapeType::kMesh: j["file"] = s.mesh_file; j["scale"] = Vec(s.mesh_scale); break;
+    case kinematics::ShapeType::kMesh:
+      j["file"] = s.mesh_file;
+      j["uri"] = s.mesh_uri;
+      j["scale"] = Vec(s.mesh_scale);
+      break;
   }
   return j;
 }
@@ -119,12 +124,15 @@ nlohmann::json InfoJson(const HandModel& m) {
   for (const kinematics::Link& l : m.links) {
     nlohmann::json shapes = nlohmann::json::array();
     for (const auto& s : l.collisions) shapes.push_back(ShapeJson(s));
+    nlohmann::json visuals = nlohmann::json::array();
+    for (const auto& s : l.visuals) visuals.push_back(ShapeJson(s));
     links.push_back({{"name", l.name},
                      {"parent", l.parent_link >= 0 ? nlohmann::json(m.links[static_cast<size_t>(l.parent_link)].name)
                                                    : nlohmann::json(nullptr)},
                      {"finger", l.finger >= 0 ? nlohmann::json(m.fingers[static_cast<size_t>(l.finger)].name)
                                               : nlohmann::json(nullptr)},
-                     {"collisions", shapes}});
+                     {"collisions", shapes},
+                     {"visuals", visuals}});
   }
   nlohmann::json synergies = nlohmann::json::array();
   for (const kinematics::SynergyBasis& s : m.synergies) {
@@ -146,6 +154,13 @@ nlohmann::json InfoJson(const HandModel& m) {
     issues.push_back({{"severity", i.severity == Severity::kWarning ? "warning" : "info"},
                       {"where", i.where},
                       {"message", i.message}});
+  }
+  // What `graspq hand init` could not guess (TODO lines of a drafted sidecar) is a warning until removed.
+  if (!m.sidecar_path.empty()) {
+    for (const std::string& todo : kinematics::DraftTodos(m.sidecar_path)) {
+      ++warnings;
+      issues.push_back({{"severity", "warning"}, {"where", "sidecar " + m.sidecar_path}, {"message", "TODO(hand init): " + todo}});
+    }
   }
   nlohmann::json coords = nlohmann::json::array();
   for (int k = 0; k < m.nq(); ++k) coords.push_back(m.QName(k));
@@ -272,12 +287,12 @@ Eigen::VectorXd ToVector(const std::vector<double>& v) {
 
 struct FkArgs {
   std::string urdf, sidecar, q, synergy, basis, pose, out;
-  std::vector<std::string> points;
+  std::vector<std::string> points, package_path;
   OutputFormat format = OutputFormat::kJson;
 };
 
 nlohmann::json FkJson(const FkArgs& args) {
-  const HandModel m = Load(args.urdf, args.sidecar);
+  const HandModel m = Load(args.urdf, args.sidecar, args.package_path);
   GRASPQ_THROW_UNLESS(args.q.empty() != args.synergy.empty(), "hand fk: give exactly one of --q or --synergy");
   Eigen::VectorXd q;
   nlohmann::json input;
@@ -440,6 +455,7 @@ void RegisterHandCommand(CLI::App& app, CommandAction* selected) {
 
   struct InfoArgs {
     std::string urdf, sidecar, out;
+    std::vector<std::string> package_path;
     OutputFormat format = OutputFormat::kJson;
   };
   auto info_args = std::make_shared<InfoArgs>();
@@ -447,14 +463,19 @@ void RegisterHandCommand(CLI::App& app, CommandAction* selected) {
   info->add_option("urdf", info_args->urdf, "Hand URDF file")->required();
   info->add_option("--sidecar", info_args->sidecar, "Actuation sidecar (default: <stem>.actuation.yaml beside the URDF)");
   info->add_option("--out", info_args->out, "Write the output to this file (atomically) instead of stdout");
+  AddPackagePathOption(*info, &info_args->package_path);
   AddFormatOption(*info, &info_args->format);
   info->callback([selected, info_args]() {
     *selected = [info_args](const CommandContext& ctx) -> int {
-      const nlohmann::json j = InfoJson(Load(info_args->urdf, info_args->sidecar));
+      const HandModel m = Load(info_args->urdf, info_args->sidecar, info_args->package_path);
+      CheckHandMeshes(m);
+      const nlohmann::json j = InfoJson(m);
       Emit(ctx, info_args->out, info_args->format == OutputFormat::kJson ? j.dump(2) + "\n" : InfoTable(j));
       return 0;
     };
   });
+
+  RegisterHandInitCommand(*hand, selected);
 
   auto fk_args = std::make_shared<FkArgs>();
   auto* fk = hand->add_subcommand("fk", "Link poses and fingertip positions at a posture; --points adds Jacobians");
@@ -466,6 +487,7 @@ void RegisterHandCommand(CLI::App& app, CommandAction* selected) {
   fk->add_option("--pose", fk_args->pose, "Wrist pose X_WH: x,y,z,roll,pitch,yaw or x,y,z,qw,qx,qy,qz (default identity)");
   fk->add_option("--points", fk_args->points, "LINK:x,y,z point in the link frame [m]; repeatable; prints position and 3 x nq Jacobian");
   fk->add_option("--out", fk_args->out, "Write the output to this file (atomically) instead of stdout");
+  AddPackagePathOption(*fk, &fk_args->package_path);
   AddFormatOption(*fk, &fk_args->format);
   fk->callback([selected, fk_args]() {
     *selected = [fk_args](const CommandContext& ctx) -> int {

@@ -6,11 +6,14 @@
 #include <iomanip>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/hand_options.h"
+#include "commands/tool_frame.h"
 #include "graspq/common/error.h"
 #include "graspq/common/version.h"
 #include "graspq/kinematics/urdf_loader.h"
@@ -42,8 +45,10 @@ struct PlanArgs {
   bool no_refine = false;
   bool no_approach = false;
   std::string preshape = "auto";
-  int synergies = 2;
+  int synergies = 0;
   bool quiet = false;
+  std::vector<std::string> package_path;
+  std::string tcp;
 };
 
 bool FileExists(const std::string& path) {
@@ -84,12 +89,7 @@ nlohmann::json Rows(const Eigen::MatrixXd& m) {
   for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(Vec(m.row(r).transpose()));
   return a;
 }
-nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
-  const Eigen::Quaterniond q(X.linear());
-  return {{"position", Vec3(X.translation())},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-          {"matrix", Rows(X.matrix())}};
-}
+nlohmann::json PoseJson(const Eigen::Isometry3d& X) { return PoseJsonBothOrders(X); }
 
 const char* ContactModelName(quality::ContactModel m) {
   return m == quality::ContactModel::kSoftFinger ? "soft_finger" : "hard_finger";
@@ -397,15 +397,20 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_flag("--no-refine", a->no_refine, "Skip the NLopt refinement");
   cmd->add_flag("--no-approach", a->no_approach, "Skip the OMPL approach check");
   cmd->add_option("--preshape", a->preshape, "auto (synergies if the hand has them), actuators, or a synergy basis");
-  cmd->add_option("--synergies", a->synergies, "Synergies of a synergy pre-shape (nz)")->check(CLI::PositiveNumber);
+  cmd->add_option("--synergies", a->synergies, "Synergies of a synergy pre-shape (nz; 0 = min(2, basis columns))")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
+  AddPackagePathOption(*cmd, &a->package_path);
+  cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "
+                                   "the link frame, m)");
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() {
     *selected = [a](const CommandContext& ctx) -> int {
-      kinematics::LoadOptions hand_options;
-      hand_options.sidecar_path = a->sidecar;
+      const kinematics::LoadOptions hand_options = HandLoadOptions(a->sidecar, a->package_path);
       GRASPQ_THROW_UNLESS(FileExists(a->hand), "--hand: no such file '", a->hand, "'");
       const kinematics::HandModel hand = kinematics::LoadHand(a->hand, hand_options);
+      const std::optional<ToolFrame> tool =
+          a->tcp.empty() ? std::nullopt : std::optional<ToolFrame>(ParseToolFrame(hand, a->tcp));
       const objects::ObjectModel object = LoadPlanObject(a->object, a->object_scale);
       planner::PlanningScene scene;
       if (a->no_table) {
@@ -445,7 +450,14 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       if (bar) *ctx.err << "\n";
 
       PlanJsonInput input{hand, object, scene, options, result, a->hand, a->object};
-      const nlohmann::json doc = PlanResultToJson(input);
+      nlohmann::json doc = PlanResultToJson(input);
+      std::vector<Eigen::Isometry3d> wrists;
+      std::vector<Eigen::VectorXd> joints;
+      for (const auto& g : result.grasps) {
+        wrists.push_back(g.X_WH);
+        joints.push_back(g.q);
+      }
+      AddPoseConventions(hand, tool ? &*tool : nullptr, wrists, joints, &doc);
       const std::string json_text = doc.dump(2) + "\n";
       if (!a->out.empty()) WriteFileAtomically(a->out, json_text);
       if (a->format == OutputFormat::kTable) {

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "graspq/common/error.h"
+#include "graspq/kinematics/resource_uri.h"
 #include "sidecar.h"
 
 namespace graspq::kinematics {
@@ -41,6 +42,8 @@ struct XmlScan {
   std::string robot_name;
   std::vector<std::string> joint_order;  // document order
   std::map<std::string, int> joint_row, link_row;
+  // Per link, the line of each <collision> / <visual> element in document order (urdfdom keeps that order).
+  std::map<std::string, std::vector<int>> collision_rows, visual_rows;
 };
 
 bool ParseNumbers(const char* text, int expected, double* out) {
@@ -52,6 +55,36 @@ bool ParseNumbers(const char* text, int expected, double* out) {
   }
   std::string rest;
   return !(in >> rest);
+}
+
+// Checks the <geometry> of a <collision> or <visual> element (urdfdom would only print to the console).
+void ScanGeometry(const std::string& at, const std::string& link, const char* element, const TiXmlElement* c) {
+  const TiXmlElement* g = c->FirstChildElement("geometry");
+  GRASPQ_THROW_UNLESS(g && g->FirstChildElement(), at, "link '", link, "': <", element,
+                      "> without a <geometry> shape");
+  const TiXmlElement* shape = g->FirstChildElement();
+  const std::string kind = shape->Value();
+  const std::string here = at + "link '" + link + "' <" + element + ">: ";
+  double v[3];
+  if (kind == "box") {
+    GRASPQ_THROW_UNLESS(ParseNumbers(shape->Attribute("size"), 3, v), here, "<box size> must be 3 finite numbers");
+  } else if (kind == "sphere" || kind == "cylinder") {
+    GRASPQ_THROW_UNLESS(ParseNumbers(shape->Attribute("radius"), 1, v), here, "<", kind,
+                        " radius> must be a finite number");
+    if (kind == "cylinder") {
+      GRASPQ_THROW_UNLESS(ParseNumbers(shape->Attribute("length"), 1, v), here,
+                          "<cylinder length> must be a finite number");
+    }
+  } else if (kind == "mesh") {
+    GRASPQ_THROW_UNLESS(shape->Attribute("filename"), here, "<mesh> without filename");
+    if (const char* scale = shape->Attribute("scale")) {
+      GRASPQ_THROW_UNLESS(ParseNumbers(scale, 3, v) && v[0] != 0 && v[1] != 0 && v[2] != 0, here, "<mesh filename='",
+                          shape->Attribute("filename"), "' scale='", scale,
+                          "'>: scale must be 3 finite non-zero numbers");
+    }
+  } else {
+    GRASPQ_THROW_UNLESS(false, here, "unsupported geometry <", kind, ">");
+  }
 }
 
 XmlScan ScanUrdf(const std::string& path, const std::string& text) {
@@ -71,30 +104,11 @@ XmlScan ScanUrdf(const std::string& path, const std::string& text) {
     GRASPQ_THROW_UNLESS(name && *name, where(e), "<link> without a name");
     GRASPQ_THROW_UNLESS(!scan.link_row.count(name), where(e), "duplicate link '", name, "'");
     scan.link_row[name] = e->Row();
-    for (const TiXmlElement* c = e->FirstChildElement("collision"); c;
-         c = c->NextSiblingElement("collision")) {
-      const TiXmlElement* g = c->FirstChildElement("geometry");
-      GRASPQ_THROW_UNLESS(g && g->FirstChildElement(), where(c), "link '", name,
-                          "': <collision> without a <geometry> shape");
-      const TiXmlElement* shape = g->FirstChildElement();
-      const std::string kind = shape->Value();
-      double v[3];
-      if (kind == "box") {
-        GRASPQ_THROW_UNLESS(ParseNumbers(shape->Attribute("size"), 3, v), where(shape), "link '", name,
-                            "': <box size> must be 3 finite numbers");
-      } else if (kind == "sphere" || kind == "cylinder") {
-        GRASPQ_THROW_UNLESS(ParseNumbers(shape->Attribute("radius"), 1, v), where(shape), "link '",
-                            name, "': <", kind, " radius> must be a finite number");
-        if (kind == "cylinder") {
-          GRASPQ_THROW_UNLESS(ParseNumbers(shape->Attribute("length"), 1, v), where(shape), "link '",
-                              name, "': <cylinder length> must be a finite number");
-        }
-      } else if (kind == "mesh") {
-        GRASPQ_THROW_UNLESS(shape->Attribute("filename"), where(shape), "link '", name,
-                            "': <mesh> without filename");
-      } else {
-        GRASPQ_THROW_UNLESS(false, where(shape), "link '", name, "': unsupported collision geometry <",
-                            kind, ">");
+    for (const char* element : {"collision", "visual"}) {
+      std::vector<int>& rows = element[0] == 'c' ? scan.collision_rows[name] : scan.visual_rows[name];
+      for (const TiXmlElement* c = e->FirstChildElement(element); c; c = c->NextSiblingElement(element)) {
+        rows.push_back(c->Row());
+        ScanGeometry(where(c), name, element, c);
       }
     }
   }
@@ -239,81 +253,48 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X;
 }
 
-std::string ResolveMesh(const std::string& urdf_path, const std::string& link, const std::string& uri,
-                        bool check_exists) {
-  const fs::path dir = fs::absolute(fs::path(urdf_path)).parent_path();
-  fs::path resolved;
-  const std::string pkg_prefix = "package://", file_prefix = "file://";
-  if (uri.rfind(pkg_prefix, 0) == 0) {
-    const std::string rest = uri.substr(pkg_prefix.size());
-    const size_t slash = rest.find('/');
-    GRASPQ_THROW_UNLESS(slash != std::string::npos && slash > 0, urdf_path, ": link '", link,
-                        "': malformed package URI '", uri, "'");
-    const std::string pkg = rest.substr(0, slash), sub = rest.substr(slash + 1);
-    // A package is a directory called <pkg> that is the URDF's directory or one of its ancestors, or
-    // a child of one of them.
-    for (fs::path d = dir; !d.empty(); d = d.parent_path()) {
-      if (d.filename() == pkg) {
-        resolved = d / sub;
-        break;
-      }
-      if (fs::is_directory(d / pkg)) {
-        resolved = d / pkg / sub;
-        break;
-      }
-      if (d == d.root_path()) break;
-    }
-    GRASPQ_THROW_UNLESS(!resolved.empty(), urdf_path, ": link '", link, "': cannot resolve '", uri,
-                        "': no directory '", pkg, "' at or above ", dir.string());
-  } else if (uri.rfind(file_prefix, 0) == 0) {
-    resolved = uri.substr(file_prefix.size());
-  } else {
-    resolved = fs::path(uri).is_absolute() ? fs::path(uri) : dir / uri;
-  }
-  resolved = resolved.lexically_normal();
-  if (check_exists) {
-    GRASPQ_THROW_UNLESS(fs::is_regular_file(resolved), urdf_path, ": link '", link, "': mesh file '",
-                        uri, "' not found (resolved to ", resolved.string(), ")");
-  }
-  return resolved.string();
-}
+// How mesh URIs are resolved while loading one URDF.
+struct MeshContext {
+  std::string urdf_dir;
+  std::vector<PackageRoot> roots;
+  bool check_exists = true;
+};
 
-CollisionShape ToShape(const std::string& urdf_path, const std::string& link, const urdf::Collision& c,
-                       bool check_mesh) {
+// One <collision> or <visual> element; `source` is "FILE:LINE: link 'L' <collision>".
+CollisionShape ToShape(const std::string& source, const urdf::Pose& origin,
+                       const urdf::Geometry& geometry, const std::string& name, const MeshContext& mesh) {
   CollisionShape s;
-  s.name = c.name;
-  s.X_LG = ToIsometry(c.origin);
-  GRASPQ_DEMAND(c.geometry != nullptr);
-  switch (c.geometry->type) {
+  s.name = name;
+  s.source = source;
+  s.X_LG = ToIsometry(origin);
+  switch (geometry.type) {
     case urdf::Geometry::BOX: {
-      const auto& b = static_cast<const urdf::Box&>(*c.geometry);
+      const auto& b = static_cast<const urdf::Box&>(geometry);
       s.type = ShapeType::kBox;
       s.box_size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
-      GRASPQ_THROW_UNLESS(s.box_size.minCoeff() > 0, urdf_path, ": link '", link,
-                          "': box size must be positive, got ", s.box_size.transpose());
+      GRASPQ_THROW_UNLESS(s.box_size.minCoeff() > 0, source, ": box size must be positive, got ", s.box_size.transpose());
       break;
     }
     case urdf::Geometry::CYLINDER: {
-      const auto& cy = static_cast<const urdf::Cylinder&>(*c.geometry);
+      const auto& cy = static_cast<const urdf::Cylinder&>(geometry);
       s.type = ShapeType::kCylinder;
       s.radius = cy.radius;
       s.length = cy.length;
-      GRASPQ_THROW_UNLESS(s.radius > 0 && s.length > 0, urdf_path, ": link '", link,
-                          "': cylinder radius and length must be positive, got ", s.radius, ", ",
+      GRASPQ_THROW_UNLESS(s.radius > 0 && s.length > 0, source, ": cylinder radius and length must be positive, got ", s.radius, ", ",
                           s.length);
       break;
     }
     case urdf::Geometry::SPHERE: {
       s.type = ShapeType::kSphere;
-      s.radius = static_cast<const urdf::Sphere&>(*c.geometry).radius;
-      GRASPQ_THROW_UNLESS(s.radius > 0, urdf_path, ": link '", link,
-                          "': sphere radius must be positive, got ", s.radius);
+      s.radius = static_cast<const urdf::Sphere&>(geometry).radius;
+      GRASPQ_THROW_UNLESS(s.radius > 0, source, ": sphere radius must be positive, got ", s.radius);
       break;
     }
     case urdf::Geometry::MESH: {
-      const auto& m = static_cast<const urdf::Mesh&>(*c.geometry);
+      const auto& m = static_cast<const urdf::Mesh&>(geometry);
       s.type = ShapeType::kMesh;
-      s.mesh_file = ResolveMesh(urdf_path, link, m.filename, check_mesh);
+      s.mesh_uri = m.filename;
+      s.mesh_file = ResolveResourceUri(m.filename, mesh.urdf_dir, mesh.roots, source + " <mesh>", mesh.check_exists).path;
       s.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
       break;
     }
@@ -322,7 +303,7 @@ CollisionShape ToShape(const std::string& urdf_path, const std::string& link, co
 }
 
 void BuildUrdfPart(const std::string& urdf_path, const XmlScan& scan, const urdf::ModelInterface& urdf,
-                   bool check_mesh, HandModel* model) {
+                   const MeshContext& mesh, HandModel* model) {
   model->name = urdf.getName();
   // Joint index by name in document order.
   std::map<std::string, int> joint_index;
@@ -339,8 +320,25 @@ void BuildUrdfPart(const std::string& urdf_path, const XmlScan& scan, const urdf
         link.name = l->name;
         link.parent_link = parent_link;
         link.parent_joint = parent_joint;
-        for (const auto& c : l->collision_array) {
-          if (c && c->geometry) link.collisions.push_back(ToShape(urdf_path, l->name, *c, check_mesh));
+        auto source = [&](const std::map<std::string, std::vector<int>>& rows, std::size_t k, const char* what) {
+          const auto it = rows.find(l->name);
+          const bool known = it != rows.end() && k < it->second.size();
+          return urdf_path + ":" + (known ? std::to_string(it->second[k]) + ":" : "") + " link '" + l->name + "' <" +
+                 what + (known && it->second.size() > 1 ? " #" + std::to_string(k + 1) : "") + ">";
+        };
+        for (std::size_t k = 0; k < l->collision_array.size(); ++k) {
+          const auto& c = l->collision_array[k];
+          if (c && c->geometry) {
+            link.collisions.push_back(ToShape(source(scan.collision_rows, k, "collision"), c->origin,
+                                              *c->geometry, c->name, mesh));
+          }
+        }
+        for (std::size_t k = 0; k < l->visual_array.size(); ++k) {
+          const auto& v = l->visual_array[k];
+          if (v && v->geometry) {
+            link.visuals.push_back(ToShape(source(scan.visual_rows, k, "visual"), v->origin, *v->geometry,
+                                           v->name, mesh));
+          }
         }
         model->links.push_back(link);
         std::vector<urdf::JointSharedPtr> children = l->child_joints;
@@ -489,11 +487,22 @@ HandModel LoadHand(const std::string& urdf_path, const LoadOptions& options) {
 
   HandModel model;
   model.urdf_path = urdf_path;
-  BuildUrdfPart(urdf_path, scan, *urdf, options.check_mesh_files, &model);
+  MeshContext mesh;
+  mesh.urdf_dir = fs::absolute(fs::path(urdf_path)).parent_path().string();
+  mesh.check_exists = options.check_mesh_files;
+  for (const std::string& d : options.package_path) mesh.roots.push_back({d, "--package-path"});
+  if (options.use_ros_environment) {
+    for (PackageRoot& r : PackageRootsFromEnvironment()) mesh.roots.push_back(std::move(r));
+  }
+  BuildUrdfPart(urdf_path, scan, *urdf, mesh, &model);
 
   std::string sidecar = options.sidecar_path;
-  if (sidecar.empty()) sidecar = FindSidecar(urdf_path);
-  GRASPQ_THROW_UNLESS(!sidecar.empty() || !options.require_sidecar, urdf_path,
+  if (options.ignore_sidecar) {
+    sidecar.clear();
+  } else if (sidecar.empty()) {
+    sidecar = FindSidecar(urdf_path);
+  }
+  GRASPQ_THROW_UNLESS(!sidecar.empty() || !options.require_sidecar || options.ignore_sidecar, urdf_path,
                       ": no actuation sidecar found (expected ",
                       (fs::path(urdf_path).parent_path() / fs::path(urdf_path).stem()).string(),
                       ".actuation.yaml)");

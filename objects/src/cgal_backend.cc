@@ -49,6 +49,7 @@ bool CgalReadPolygonSoup(const std::string& path, MeshFormat format, PolygonSoup
         ok = in.good() && CGAL::IO::read_PLY(in, points, polygons, np);
         break;
       }
+      case MeshFormat::kDae: break;  // read by Assimp (assimp_reader.cc), never here
       case MeshFormat::kStl: {
         std::vector<std::array<std::size_t, 3>> triangles;
         ok = CGAL::IO::read_STL(path, points, triangles, np);

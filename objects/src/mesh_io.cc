@@ -19,6 +19,7 @@
 #include <limits>
 #include <sstream>
 
+#include "assimp_reader.h"
 #include "cgal_backend.h"
 #include "graspq/common/error.h"
 
@@ -327,6 +328,7 @@ const char* MeshFormatName(MeshFormat format) {
     case MeshFormat::kStl: return "stl";
     case MeshFormat::kOff: return "off";
     case MeshFormat::kPly: return "ply";
+    case MeshFormat::kDae: return "dae";
   }
   return "?";
 }
@@ -341,8 +343,9 @@ MeshFormat MeshFormatFromPath(const std::string& path) {
   if (ext == "stl") return MeshFormat::kStl;
   if (ext == "off") return MeshFormat::kOff;
   if (ext == "ply") return MeshFormat::kPly;
+  if (ext == "dae") return MeshFormat::kDae;
   throw InputError(::graspq::internal::Concat("mesh file '", path, "': unknown extension '", ext,
-                                    "' (supported: .obj, .stl, .off, .ply)"));
+                                    "' (supported: .obj, .stl, .off, .ply, .dae)"));
 }
 
 PolygonSoup ReadPolygonSoup(const std::string& path, double scale) {
@@ -360,11 +363,14 @@ PolygonSoup ReadPolygonSoup(const std::string& path, double scale) {
     case MeshFormat::kPly: PrescanPly(path, text); break;
     case MeshFormat::kStl: PrescanStl(path, text); break;
     case MeshFormat::kObj: break;  // CGAL's OBJ reader grows per line: memory bounded by the file
+    case MeshFormat::kDae: break;  // XML: Assimp's reader allocates per element read
   }
   PolygonSoup soup;
   std::string error;
-  GRASPQ_THROW_UNLESS(internal::CgalReadPolygonSoup(path, format, &soup, &error), "mesh file '",
-                      path, "': cannot be read as ", Lower(MeshFormatName(format)), ": ", error);
+  const bool read = format == MeshFormat::kDae ? internal::AssimpReadPolygonSoup(path, &soup, &error)
+                                               : internal::CgalReadPolygonSoup(path, format, &soup, &error);
+  GRASPQ_THROW_UNLESS(read, "mesh file '", path, "': cannot be read as ", Lower(MeshFormatName(format)), ": ",
+                      error);
   GRASPQ_THROW_UNLESS(!soup.polygons.empty(), "mesh file '", path, "': empty mesh (",
                       soup.points.size(), " vertices, no faces)");
   for (std::size_t i = 0; i < soup.points.size(); ++i) {
@@ -391,11 +397,14 @@ void WriteMesh(const std::string& path, const TriangleMesh& mesh, double scale) 
   GRASPQ_THROW_UNLESS(std::isfinite(scale) && scale > 0, "WriteMesh '", path, "': scale ", scale,
                       " must be finite and > 0");
   const MeshFormat format = MeshFormatFromPath(path);
+  GRASPQ_THROW_UNLESS(format != MeshFormat::kDae, "WriteMesh '", path,
+                      "': COLLADA is read only (write .obj, .stl, .off or .ply)");
   std::ofstream out(path, std::ios::binary);
   GRASPQ_THROW_UNLESS(out.good(), "WriteMesh: cannot open '", path, "' for writing");
   out.precision(9);
   const double inv = 1.0 / scale;
   switch (format) {
+    case MeshFormat::kDae: break;  // rejected above
     case MeshFormat::kObj:
       out << "# graspq mesh: " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
           << " triangles\n";

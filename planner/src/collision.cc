@@ -51,6 +51,7 @@ struct Shape {
   Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();
   Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  // bounding-sphere centre in L
   double radius = 0;                              // bounding-sphere radius [m]
+  std::vector<Eigen::Vector3d> vertices_L;        // mesh elements: the scaled vertices in L
 };
 
 /// Squared distance from p to the box.
@@ -114,28 +115,57 @@ void SphereProbes(double r, double spacing, std::vector<Eigen::Vector3d>* out) {
   }
 }
 
+/// The mesh of a collision element, scaled by <mesh scale>. Errors name the URDF element and the URI.
+objects::PolygonSoup ReadLinkMesh(const kinematics::CollisionShape& c, const std::string& link) {
+  const std::string where = c.source.empty() ? "link '" + link + "'" : c.source;
+  objects::PolygonSoup soup;
+  try {
+    soup = objects::ReadPolygonSoup(c.mesh_file, 1.0);
+  } catch (const InputError& e) {
+    throw InputError(internal::Concat(where, ": <mesh filename='", c.mesh_uri, "'>: ", e.what()));
+  }
+  for (auto& p : soup.points) p = p.cwiseProduct(c.mesh_scale);
+  return soup;
+}
+
 std::shared_ptr<Geometry> MeshGeometry(const kinematics::CollisionShape& c, const std::string& link,
-                                       std::vector<Eigen::Vector3d>* probes, double spacing) {
-  const objects::PolygonSoup soup = objects::ReadPolygonSoup(c.mesh_file, 1.0);
+                                       std::vector<Eigen::Vector3d>* probes, double spacing,
+                                       std::vector<Eigen::Vector3d>* vertices_L) {
+  const objects::PolygonSoup soup = ReadLinkMesh(c, link);
   std::vector<fcl::Vector3d> points;
   points.reserve(soup.points.size());
-  for (const auto& p : soup.points) points.emplace_back(p.cwiseProduct(c.mesh_scale));
+  for (const auto& p : soup.points) {
+    points.emplace_back(p);
+    vertices_L->push_back(c.X_LG * p);
+  }
   std::vector<fcl::Triangle> triangles;
   for (const auto& poly : soup.polygons) {
     for (std::size_t k = 1; k + 1 < poly.size(); ++k) triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
   }
-  GRASPQ_THROW_UNLESS(!triangles.empty(), "link ", link, ": collision mesh ", c.mesh_file, " has no triangles");
+  GRASPQ_THROW_UNLESS(!triangles.empty(), c.source, ": <mesh filename='", c.mesh_uri, "'> (", c.mesh_file,
+                      ") has no triangles");
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(points.size()));
   model->addSubModel(points, triangles);
   model->endModel();
   model->computeLocalAABB();
-  // Probes: the vertices, thinned to at most ~400, plus triangle centroids of large triangles.
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / 400);
-  for (std::size_t i = 0; i < points.size(); i += stride) probes->push_back(c.X_LG * Eigen::Vector3d(points[i]));
+  // Probes: points on every triangle at about `spacing` (a barycentric grid, like the primitives' surface
+  // grids), the spacing widened for large meshes so that a link gets at most ~kMaxMeshProbes points.
+  constexpr double kMaxMeshProbes = 3000;
+  double area = 0;
+  for (const auto& t : triangles) {
+    area += 0.5 * (Eigen::Vector3d(points[t[1]]) - points[t[0]]).cross(Eigen::Vector3d(points[t[2]]) - points[t[0]]).norm();
+  }
+  const double h = std::max(spacing, std::sqrt(2 * area / kMaxMeshProbes));
   for (const auto& t : triangles) {
     const Eigen::Vector3d a = points[t[0]], b = points[t[1]], d = points[t[2]];
-    if ((b - a).cross(d - a).norm() / 2 > spacing * spacing) probes->push_back(c.X_LG * ((a + b + d) / 3));
+    const double edge = std::max({(b - a).norm(), (d - a).norm(), (d - b).norm()});
+    const int n = std::clamp(static_cast<int>(std::ceil(edge / h)), 1, 64);
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        probes->push_back(c.X_LG * (a + (b - a) * (static_cast<double>(i) / n) + (d - a) * (static_cast<double>(j) / n)));
+      }
+    }
   }
   return model;
 }
@@ -199,7 +229,7 @@ CollisionScene::CollisionScene(const kinematics::HandModel& hand, const objects:
           SphereProbes(c.radius, probe_spacing, &local);
           break;
         case kinematics::ShapeType::kMesh:
-          s.geometry = MeshGeometry(c, hand.links[l].name, &impl_->probes[l], probe_spacing);
+          s.geometry = MeshGeometry(c, hand.links[l].name, &impl_->probes[l], probe_spacing, &s.vertices_L);
           break;
       }
       for (const auto& p : local) impl_->probes[l].push_back(c.X_LG * p);
@@ -308,6 +338,14 @@ bool CollisionScene::MaybeWithin(int link, const Eigen::Isometry3d& X_WL, double
     if (SquaredDistanceToBox(impl_->object_box_W, X_WL * s.p_L) <= r * r) return true;
   }
   return false;
+}
+
+double CollisionScene::MeshSupport(int link, int shape, const Eigen::Vector3d& a_L) const {
+  const Shape& s = impl_->shapes.at(static_cast<std::size_t>(link)).at(static_cast<std::size_t>(shape));
+  if (s.vertices_L.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double best = -std::numeric_limits<double>::infinity();
+  for (const auto& p : s.vertices_L) best = std::max(best, a_L.dot(p));
+  return best;
 }
 
 const std::vector<Eigen::Vector3d>& CollisionScene::Probes(int link) const {

@@ -28,7 +28,8 @@ constexpr std::uint64_t kStreamSample = 0;
 constexpr std::uint64_t kStreamApproach = 2;
 
 /// Support of a collision shape (in frame L) along the unit direction a_L: max over the shape of a·p.
-double ShapeSupport(const kinematics::CollisionShape& s, const Eigen::Vector3d& a_L) {
+/// `mesh_support` is the support of a mesh element (from its loaded vertices), NaN if unknown.
+double ShapeSupport(const kinematics::CollisionShape& s, const Eigen::Vector3d& a_L, double mesh_support) {
   const Eigen::Vector3d a_G = s.X_LG.linear().transpose() * a_L;
   const double c = s.X_LG.translation().dot(a_L);
   switch (s.type) {
@@ -38,9 +39,13 @@ double ShapeSupport(const kinematics::CollisionShape& s, const Eigen::Vector3d& 
       const double az = std::abs(a_G.z());
       return c + s.radius * std::sqrt(std::max(0.0, 1 - az * az)) + 0.5 * s.length * az;
     }
-    case kinematics::ShapeType::kMesh: return c;
+    case kinematics::ShapeType::kMesh: return std::isnan(mesh_support) ? c : mesh_support;
   }
   return c;
+}
+
+double MeshSupportOf(const CollisionScene* collision, int link, int shape, const Eigen::Vector3d& a_L) {
+  return collision != nullptr ? collision->MeshSupport(link, shape, a_L) : std::numeric_limits<double>::quiet_NaN();
 }
 
 Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& d) {
@@ -108,7 +113,7 @@ const char* PlanStatusName(PlanStatus status) {
   return "no_grasp_found";
 }
 
-ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach) {
+ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach, const CollisionScene* collision) {
   GRASPQ_THROW_UNLESS(hand.approach_H.allFinite() && hand.approach_H.norm() > 0, "hand ", hand.name,
                       ": approach direction is zero");
   const Eigen::Vector3d a = hand.approach_H.normalized();
@@ -125,9 +130,11 @@ ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     double top = -std::numeric_limits<double>::infinity();
     const Eigen::Vector3d a_L = X_HP.linear().transpose() * a;
-    for (const auto& s : palm_link.collisions) {
+    for (std::size_t k = 0; k < palm_link.collisions.size(); ++k) {
+      const auto& s = palm_link.collisions[k];
       centroid += X_HP * s.X_LG.translation();
-      top = std::max(top, ShapeSupport(s, a_L) + X_HP.translation().dot(a));
+      top = std::max(top, ShapeSupport(s, a_L, MeshSupportOf(collision, palm, static_cast<int>(k), a_L)) +
+                              X_HP.translation().dot(a));
     }
     centroid /= static_cast<double>(palm_link.collisions.size());
     frame.p_HP = centroid + (top - centroid.dot(a)) * a;
@@ -139,8 +146,10 @@ ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach
     for (std::size_t l = 0; l < hand.links.size(); ++l) {
       if (static_cast<int>(l) == palm) continue;
       const Eigen::Vector3d a_L = X[l].linear().transpose() * a;
-      for (const auto& s : hand.links[l].collisions) {
-        r = std::max(r, ShapeSupport(s, a_L) + X[l].translation().dot(a) - frame.p_HP.dot(a));
+      for (std::size_t k = 0; k < hand.links[l].collisions.size(); ++k) {
+        const double mesh = MeshSupportOf(collision, static_cast<int>(l), static_cast<int>(k), a_L);
+        r = std::max(r, ShapeSupport(hand.links[l].collisions[k], a_L, mesh) + X[l].translation().dot(a) -
+                            frame.p_HP.dot(a));
       }
     }
     *reach = r;
@@ -172,7 +181,7 @@ PlanningContext::PlanningContext(const kinematics::HandModel& hand, const object
   impl_->options = options;
   impl_->collision = std::make_unique<CollisionScene>(hand, object, scene.X_WO, scene.obstacles);
   impl_->preshape = std::make_unique<PreshapeModel>(hand, options.preshape);
-  impl_->frame = HandApproachFrame(hand, &impl_->reach);
+  impl_->frame = HandApproachFrame(hand, &impl_->reach, impl_->collision.get());
   SamplerOptions sampler = options.sampler;
   if (options.auto_standoff) {
     sampler.standoff_min = 0.0;

@@ -1,15 +1,20 @@
 #include "graspq/planner/preshape.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "graspq/common/error.h"
 
 namespace graspq::planner {
+namespace {
+constexpr int kDefaultSynergies = 2;  // nz when PreshapeOptions::synergies = 0, limited to the basis.
+}  // namespace
 
 void PreshapeOptions::Validate() const {
   GRASPQ_THROW_UNLESS(!mode.empty(), "preshape.mode must not be empty (auto, actuators or a synergy basis name)");
-  GRASPQ_THROW_UNLESS(synergies >= 1, "preshape.synergies must be >= 1, got ", synergies);
+  GRASPQ_THROW_UNLESS(synergies >= 0, "preshape.synergies must be >= 0 (0 = min(2, basis columns)), got ",
+                      synergies);
   GRASPQ_THROW_UNLESS(std::isfinite(synergy_sigmas) && synergy_sigmas > 0, "preshape.synergy_sigmas must be > 0, got ",
                       synergy_sigmas);
   GRASPQ_THROW_UNLESS(std::isfinite(synergy_range) && synergy_range > 0, "preshape.synergy_range must be > 0, got ",
@@ -36,7 +41,8 @@ PreshapeModel::PreshapeModel(const kinematics::HandModel& hand, const PreshapeOp
     const int nz_max = static_cast<int>(basis->S.cols());
     GRASPQ_THROW_UNLESS(options.synergies <= nz_max, "preshape.synergies = ", options.synergies, " but synergy basis '",
                         basis->name, "' of hand ", hand.name, " has ", nz_max, " columns");
-    const int nz = options.synergies;
+    GRASPQ_THROW_UNLESS(nz_max >= 1, "synergy basis '", basis->name, "' of hand ", hand.name, " has no column");
+    const int nz = options.synergies > 0 ? options.synergies : std::min(kDefaultSynergies, nz_max);
     base_ = basis->q0;
     matrix_ = basis->S.leftCols(nz);
     lower_.resize(nz);

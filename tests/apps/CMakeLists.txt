@@ -48,3 +48,21 @@ graspq_add_test(score_robustness_tests
     score_robustness_test.cc
   LIBS graspq_app)
 add_dependencies(score_robustness_tests graspq_cli)
+
+# `graspq plan --hand H --object O` with the defaults for every bundled hand and object (issue 16).
+graspq_add_test(bundled_defaults_cli_tests
+  SOURCES
+    bundled_defaults_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(bundled_defaults_cli_tests graspq_cli)
+if(GRASPQ_SANITIZE)
+  # ~10x slower: a cover of the matrix (every hand and object once) and no full-budget runs.
+  target_compile_definitions(bundled_defaults_cli_tests PRIVATE GRASPQ_REDUCED_MATRIX=1)
+endif()
+
+# The bundled mesh hand end to end: hand init -> hand info -> plan; URIs; broken meshes (issue 16).
+graspq_add_test(mesh_hand_cli_tests
+  SOURCES
+    mesh_hand_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(mesh_hand_cli_tests graspq_cli)

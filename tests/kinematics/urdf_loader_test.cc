@@ -114,10 +114,59 @@ TEST(LoadHand, MissingMeshFileNamesLinkAndFile) {
   EXPECT_EQ(m2.links[1].collisions[0].mesh_file, (pkg / "meshes" / "l1.stl").lexically_normal().string());
   EXPECT_EQ(m2.links[1].collisions[0].mesh_scale, Eigen::Vector3d::Constant(0.001));
   const std::string p3 = WriteFile(pkg / "urdf" / "h3.urdf", SmallUrdf("", "", "<mesh filename=\"package://nopkg/l1.stl\"/>"));
-  ExpectLoadError(p3, {"h3.urdf", "link 'l1'", "package://nopkg/l1.stl", "cannot resolve"});
+  ExpectLoadError(p3, {"h3.urdf:4:", "link 'l1' <collision>", "package://nopkg/l1.stl", "unknown package 'nopkg'",
+                       "--package-path"});
   LoadOptions no_check;
   no_check.check_mesh_files = false;
   EXPECT_NO_THROW(LoadHand(WriteFile(dir / "h4.urdf", SmallUrdf("", "", "<mesh filename=\"gone.stl\"/>")), no_check));
+}
+
+TEST(LoadHand, SeveralCollisionElementsVisualsAndMeshScaleAreKept) {
+  const auto dir = FreshDir("elements");
+  WriteFile(dir / "meshes" / "v.dae", "<COLLADA/>");
+  WriteFile(dir / "meshes" / "c.stl", "solid c\nendsolid c\n");
+  const std::string urdf = WriteFile(dir / "h.urdf", R"(<robot name="e">
+  <link name="palm">
+    <visual><origin xyz="0 0 0.1"/><geometry><mesh filename="meshes/v.dae"/></geometry></visual>
+    <collision name="body"><geometry><mesh filename="file://meshes/c.stl" scale="0.001 0.002 -0.001"/></geometry></collision>
+    <collision name="flange"><origin xyz="0 0 -0.05"/><geometry><cylinder radius="0.03" length="0.01"/></geometry></collision>
+  </link>
+</robot>
+)");
+  const HandModel m = LoadHand(urdf);
+  const Link& palm = m.links.at(0);
+  ASSERT_EQ(palm.collisions.size(), 2u);
+  EXPECT_EQ(palm.collisions[0].name, "body");
+  EXPECT_EQ(palm.collisions[0].mesh_scale, Eigen::Vector3d(0.001, 0.002, -0.001));
+  EXPECT_EQ(palm.collisions[0].mesh_uri, "file://meshes/c.stl");
+  EXPECT_EQ(palm.collisions[0].source, urdf + ":4: link 'palm' <collision #1>");
+  EXPECT_EQ(palm.collisions[1].type, ShapeType::kCylinder);
+  EXPECT_EQ(palm.collisions[1].source, urdf + ":5: link 'palm' <collision #2>");
+  ASSERT_EQ(palm.visuals.size(), 1u);
+  EXPECT_EQ(palm.visuals[0].type, ShapeType::kMesh);
+  EXPECT_EQ(palm.visuals[0].mesh_file, (dir / "meshes" / "v.dae").lexically_normal().string());
+  EXPECT_EQ(palm.visuals[0].X_LG.translation(), Eigen::Vector3d(0, 0, 0.1));
+  EXPECT_EQ(palm.visuals[0].source, urdf + ":3: link 'palm' <visual>");
+  // A missing visual mesh is an error too (a viewer needs it), naming <visual>.
+  ExpectLoadError(WriteFile(dir / "v.urdf", R"(<robot name="v">
+  <link name="palm"><visual><geometry><mesh filename="meshes/none.dae"/></geometry></visual></link>
+</robot>
+)"),
+                  {"v.urdf:2: link 'palm' <visual>", "meshes/none.dae", "not found"});
+  // <mesh scale> must be three finite non-zero numbers.
+  for (const char* scale : {"0.001 0.001", "0 1 1", "1 nan 1", "a b c"}) {
+    ExpectLoadError(WriteFile(dir / "s.urdf", std::string(R"(<robot name="s">
+  <link name="palm"><collision><geometry><mesh filename="meshes/c.stl" scale=")") + scale + R"("/></geometry></collision></link>
+</robot>
+)"),
+                    {"s.urdf:2:", "link 'palm' <collision>", "scale", scale});
+  }
+  // Visual elements get the same geometry checks as collision elements.
+  ExpectLoadError(WriteFile(dir / "g.urdf", R"(<robot name="g">
+  <link name="palm"><visual><geometry/></visual></link>
+</robot>
+)"),
+                  {"g.urdf:2:", "<visual> without a <geometry> shape"});
 }
 
 TEST(LoadHand, MimicCycleIsReported) {

@@ -29,6 +29,7 @@ endif()
 graspq_add_test(objects_tests
   SOURCES
     mesh_io_test.cc
+    dae_io_test.cc
     validation_test.cc
     mass_properties_test.cc
     surface_bvh_test.cc

@@ -19,6 +19,7 @@ graspq_add_test(planner_tests
     search_space_test.cc
     closing_test.cc
     approach_test.cc
+    mesh_links_test.cc
   LIBS graspq::planner)
 
 # End-to-end planning runs (a few seconds each in Release; test names PlannerRun.*, exclude with ctest -E PlannerRun).

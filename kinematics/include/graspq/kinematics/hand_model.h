@@ -44,9 +44,15 @@ struct CollisionShape {
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();      ///< kBox: full edge lengths along G's x, y, z [m].
   double radius = 0.0;   ///< kCylinder, kSphere: radius [m].
   double length = 0.0;   ///< kCylinder: length along G's z, centred on G's origin [m].
-  std::string mesh_file; ///< kMesh: absolute path, package:// and relative paths resolved; the file exists.
-  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< kMesh: per-axis scale.
-  std::string name;      ///< The URDF collision name (may be empty).
+  /// kMesh: absolute path, package://, file:// and relative URIs resolved (resource_uri.h); the file
+  /// exists when loaded with LoadOptions::check_mesh_files. Read by the planner (objects/mesh_io.h:
+  /// OBJ, STL, OFF, PLY, COLLADA .dae); the kinematics module never opens it.
+  std::string mesh_file;
+  std::string mesh_uri;  ///< kMesh: the URI as written in the URDF (for messages and exports).
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< kMesh: per-axis scale (URDF <mesh scale>).
+  std::string name;      ///< The URDF collision (or visual) name (may be empty).
+  /// Where the element is, for error messages: "FILE.urdf:LINE: link 'L' <collision>" (or <visual>).
+  std::string source;
 };
 
 /// A rigid link of the hand.
@@ -56,6 +62,8 @@ struct Link {
   int parent_link = -1;           ///< Index into HandModel::links of the parent link; -1 for the root.
   std::vector<int> child_joints;  ///< Indices into HandModel::joints, URDF document order.
   std::vector<CollisionShape> collisions;  ///< Collision geometry in this link's frame (may be empty).
+  /// Visual geometry (URDF <visual>), same representation, kept for viewers; not used by the planner.
+  std::vector<CollisionShape> visuals;
   int finger = -1;                ///< Index into HandModel::fingers, -1 for the palm and links of no finger.
 };
 

@@ -6,6 +6,8 @@
 #include "graspq/kinematics/forward_kinematics.h"
 #include "graspq/kinematics/hand_model.h"
 #include "graspq/kinematics/jacobian.h"
+#include "graspq/kinematics/resource_uri.h"
+#include "graspq/kinematics/sidecar_draft.h"
 #include "graspq/kinematics/synergy.h"
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/kinematics/validation.h"

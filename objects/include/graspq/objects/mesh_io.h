@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// Reading and writing mesh files. Reading uses CGAL's I/O (OBJ, STL ascii and binary, OFF, PLY
-/// ascii and binary); writing is graspq's own small writer (used to produce data/objects).
+/// ascii and binary) and Assimp for COLLADA (.dae: node transforms and <unit meter> applied, <up_axis>
+/// ignored as ROS tools do); writing is graspq's own small writer (used to produce data/objects; no DAE).
 ///
 /// Units: files are often in millimetres; `scale` multiplies the file coordinates to give metres
 /// (0.001 for a file in mm). graspq works in metres inside.
@@ -13,12 +14,12 @@
 namespace graspq::objects {
 
 /// The mesh file formats graspq reads and writes.
-enum class MeshFormat { kObj, kStl, kOff, kPly };
+enum class MeshFormat { kObj, kStl, kOff, kPly, kDae };
 
-/// "obj", "stl", "off", "ply".
+/// "obj", "stl", "off", "ply", "dae".
 const char* MeshFormatName(MeshFormat format);
 
-/// Format from the file extension (case-insensitive: .obj .stl .off .ply).
+/// Format from the file extension (case-insensitive: .obj .stl .off .ply .dae).
 /// \throws InputError naming the path and the extension if it is none of these.
 MeshFormat MeshFormatFromPath(const std::string& path);
 

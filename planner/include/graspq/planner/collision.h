@@ -87,6 +87,10 @@ class CollisionScene {
   /// Broad phase: false if link `link` at X_WL is certainly farther than `distance` [m] from the object
   /// (bounding spheres of its shapes vs the object's bounding box); true means "maybe".
   bool MaybeWithin(int link, const Eigen::Isometry3d& X_WL, double distance) const;
+  /// Support of mesh collision element `shape` (index into the link's collisions) of link `link` along
+  /// the unit direction a_L of the link frame: max over its (scaled) vertices of a_L·p_L [m]. NaN if the
+  /// element is not a mesh. Precondition: valid indices.
+  double MeshSupport(int link, int shape, const Eigen::Vector3d& a_L) const;
   /// Probe points of link `link` in its own frame L [m] (empty without geometry).
   const std::vector<Eigen::Vector3d>& Probes(int link) const;
   /// The object pose given at construction.

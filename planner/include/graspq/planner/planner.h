@@ -183,7 +183,10 @@ using ProgressCallback = std::function<void(const PlanProgress&)>;
 /// the palm centre is the centroid of the palm link's collision surface shifted along the approach
 /// axis to its outermost point (at the open posture). Also returns the hand's reach: the largest extent of
 /// the finger links' geometry beyond the palm centre along the approach axis at the open posture [m].
-ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach = nullptr);
+/// Mesh collision elements need the loaded meshes of `collision` (the hand's CollisionScene); without it
+/// a mesh counts as its frame origin only.
+ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach = nullptr,
+                                const CollisionScene* collision = nullptr);
 
 /// Plans grasps (file comment). Throws InputError on invalid options or scene; expected outcomes (no
 /// force-closure grasp, budget reached) are in the result.

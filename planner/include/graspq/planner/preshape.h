@@ -27,7 +27,9 @@ struct PreshapeOptions {
   /// "auto" (synergy basis if the hand has one, else actuators), "actuators", or the name of a synergy
   /// basis of the hand.
   std::string mode = "auto";
-  int synergies = 2;             ///< nz for a synergy pre-shape (1 ≤ nz ≤ basis columns).
+  /// nz for a synergy pre-shape (1 ≤ nz ≤ basis columns); 0 = automatic: min(2, basis columns), so every
+  /// hand plans with the defaults, whatever the size of its basis.
+  int synergies = 0;
   double synergy_sigmas = 1.5;   ///< Half-range of z_i in standard deviations of the posture set (> 0).
   double synergy_range = 0.5;    ///< Half-range of z_i when the basis has no variances (> 0).
   double actuator_fraction = 0.5;  ///< Upper bound of u_a as a fraction of u_close_a, in (0, 1].

@@ -1,0 +1,29 @@
+#pragma once
+/// \file
+/// The options every command that loads a hand shares: where `package://` URIs are looked up.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+
+#include "graspq/kinematics/urdf_loader.h"
+
+namespace graspq::app {
+
+/// Adds the repeatable `--package-path DIR` option (searched before ROS_PACKAGE_PATH and AMENT_PREFIX_PATH).
+void AddPackagePathOption(CLI::App& cmd, std::vector<std::string>* dirs);
+
+/// LoadOptions with `sidecar` (may be empty) and the --package-path directories. Throws InputError naming
+/// --package-path if one of them is not a directory.
+kinematics::LoadOptions HandLoadOptions(const std::string& sidecar, const std::vector<std::string>& package_path);
+
+/// Vertices [m] of a mesh collision element in its own frame, <mesh scale> applied (objects/mesh_io.h: OBJ,
+/// STL, OFF, PLY, DAE). Throws InputError naming the URDF element, the URI and the resolved file.
+std::vector<Eigen::Vector3d> ReadShapeVertices(const kinematics::CollisionShape& shape);
+
+/// Reads every mesh of the hand's collision elements once, so that a broken mesh is reported by the
+/// command that loads the hand (not later by the planner). Throws like ReadShapeVertices.
+void CheckHandMeshes(const kinematics::HandModel& hand);
+
+}  // namespace graspq::app
