@@ -23,6 +23,7 @@ constexpr double kOpenMargin = 0.3;         // [rad] opening beyond the URDF zer
 constexpr double kPostureThreshold = 0.25;  // |closing score| below this: a posture actuator (sign 0)
 constexpr double kTieTolerance = 1e-5;      // [m] support points this close to the maximum are averaged
 constexpr int kCylinderRim = 32;            // rim points per cylinder cap for the support
+constexpr double kSnapDegrees = 20;         // a guessed approach this close to a palm-frame axis is snapped to it
 
 std::string Num(double v) {
   if (std::abs(v) < 1e-12) v = 0;
@@ -339,6 +340,14 @@ SidecarDraft DraftSidecar(const std::string& urdf_path, const DraftOptions& opti
     if (d.norm() > 1e-6) {
       a_H = d.normalized();
       approach_note = "guess: from the palm origin towards the mean fingertip at the zero posture";
+      // Designers align the approach with a frame axis: snap to the nearest one within kSnapDegrees.
+      Eigen::Index axis = 0;
+      a_H.cwiseAbs().maxCoeff(&axis);
+      if (std::abs(a_H[axis]) >= std::cos(kSnapDegrees * M_PI / 180)) {
+        const double sign = a_H[axis] > 0 ? 1.0 : -1.0;
+        a_H = Eigen::Vector3d::Unit(axis) * sign;
+        approach_note += ", snapped to the nearest palm-frame axis";
+      }
       guess("approach " + Vec3(a_H));
     } else {
       approach_note = "default +z";
@@ -347,7 +356,17 @@ SidecarDraft DraftSidecar(const std::string& urdf_path, const DraftOptions& opti
   }
 
   // Closing score of every movable joint: how much its positive motion moves its finger's tip towards the
-  // hand's axis (the approach line through the mean fingertip), or towards the palm for a tip on the axis.
+  // grasp centre g, on the approach line through the mean fingertip, max(mean tip height, half the mean
+  // finger length) in front of the palm (a gripper's fingers close sideways onto g; a flat hand's curl
+  // forwards onto it).
+  double height = 0, length = 0;
+  for (const FingerDraft& f : fingers) {
+    height += (f.p_tip_H - p_palm_H).dot(a_H);
+    length += (f.p_tip_H - p_palm_H).norm();
+  }
+  height /= static_cast<double>(fingers.size());
+  length /= static_cast<double>(fingers.size());
+  const Eigen::Vector3d g_H = tips_H - (tips_H - p_palm_H).dot(a_H) * a_H + std::max(height, 0.5 * length) * a_H;
   std::vector<double> score(static_cast<std::size_t>(m.nq()), 0.0), speed(static_cast<std::size_t>(m.nq()), 0.0);
   for (std::size_t ji = 0; ji < m.joints.size(); ++ji) {
     const Joint& j = m.joints[ji];
@@ -358,9 +377,8 @@ SidecarDraft DraftSidecar(const std::string& urdf_path, const DraftOptions& opti
     JointAxisInWorld(m, X, static_cast<int>(ji), &w, &o);
     const Eigen::Vector3d p = fingers[static_cast<std::size_t>(f)].p_tip_H;
     const Eigen::Vector3d v = j.multiplier * (j.type == JointType::kPrismatic ? w : Eigen::Vector3d(w.cross(p - o)));
-    Eigen::Vector3d r = tips_H - p;
-    r -= r.dot(a_H) * a_H;
-    const Eigen::Vector3d u = r.norm() > 1e-3 ? Eigen::Vector3d(r.normalized()) : Eigen::Vector3d(-a_H);
+    const Eigen::Vector3d r = g_H - p;
+    const Eigen::Vector3d u = r.norm() > 1e-6 ? Eigen::Vector3d(r.normalized()) : Eigen::Vector3d(-a_H);
     score[static_cast<std::size_t>(j.q_index)] += v.dot(u);
     speed[static_cast<std::size_t>(j.q_index)] += v.norm();
   }

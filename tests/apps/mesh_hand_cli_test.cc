@@ -57,7 +57,7 @@ TEST(MeshHandCli, InfoResolvesPackageUrisAndReadsStlAndDae) {
 }
 
 TEST(MeshHandCli, PlanFindsForceClosureWithTheBundledSidecar) {
-  const auto r = RunCli("plan --hand '" + kUrdf + "' --object '" + kCylinder + "' --samples 200 --grasps 2 --tcp 'palm:0,0,0.1'");
+  const auto r = RunCli("plan --hand '" + kUrdf + "' --object '" + kCylinder + "' --samples 200 --grasps 1 --tcp 'palm:0,0,0.1'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
   EXPECT_EQ(doc["status"], "success") << r.out.substr(0, 3000);

@@ -174,7 +174,7 @@ TEST(ReadTransmissions, BadTransmissionsNameTheElement) {
       ADD_FAILURE() << transmission;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("t.urdf:6: <transmission name='x'>"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("t.urdf:5: <transmission name='x'>"), std::string::npos) << e.what();
     }
   };
   expect(R"(<transmission name="x"><type>transmission_interface/DifferentialTransmission</type><joint name="j"/></transmission>)",
