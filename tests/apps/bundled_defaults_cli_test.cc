@@ -106,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(Bundled, EveryHandEveryObject,
 
 #ifndef GRASPQ_REDUCED_MATRIX
 // Nothing but --hand and --object, full default budget, on the object of the original bug report (the
-// SoftHand-like hand with a one-column synergy basis failed here): every hand finds a force-closure grasp.
+// SoftHand-like hand with a one-column synergy basis failed here): every hand finds force-closure grasps.
 // Not in sanitizer builds: the default budget includes a 30 s time limit that a 10x slower build may hit.
 class EveryHandFullDefaults : public ::testing::TestWithParam<std::string> {};
 
@@ -115,7 +115,9 @@ TEST_P(EveryHandFullDefaults, FindsForceClosureOnTheCylinder) {
                         "/objects/cylinder_r30mm_h100mm.obj'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
-  EXPECT_EQ(doc["status"], "success") << r.out.substr(0, 2000);
+  // success (the 5 default grasps) or partial (fewer, e.g. barrett_like finds 3 of 5): at least one.
+  const std::string status = doc["status"];
+  EXPECT_TRUE(status == "success" || status == "partial") << r.out.substr(0, 2000);
   ASSERT_FALSE(doc["grasps"].empty());
   EXPECT_TRUE(doc["grasps"][0]["force_closure"].get<bool>());
 }

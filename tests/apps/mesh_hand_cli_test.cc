@@ -183,6 +183,7 @@ TEST(MeshHandCli, PackagePathOptionAndEnvironment) {
 TEST(MeshHandCli, BrokenMeshesAndTransmissionsAreErrorsNamingFileElementAndUri) {
   const std::string dir = test_support::ScratchDir() + "broken/";
   fs::remove_all(dir);
+  fs::create_directories(dir);
   fs::copy(kPackage, dir + "graspq_gripper_2f_description", fs::copy_options::recursive);
   const std::string pkg = dir + "graspq_gripper_2f_description/";
   const std::string urdf = pkg + "urdf/gripper_2f.urdf";

@@ -82,7 +82,9 @@ TEST(MeshLinks, CollisionAndDistanceEqualThePrimitiveTwin) {
       ++total;
       const LinkObjectProximity pa = a.ObjectProximity(l, X[static_cast<std::size_t>(l)]);
       const LinkObjectProximity pb = b.ObjectProximity(l, X[static_cast<std::size_t>(l)]);
-      EXPECT_NEAR(pa.distance, pb.distance, 1e-6) << "link " << mesh.links[static_cast<std::size_t>(l)].name;
+      // FCL's primitive-vs-mesh distance runs GJK with a tolerance (mesh-vs-mesh is exact per triangle):
+      // up to ~2e-5 m apart measured; a wrong <mesh scale> or offset would be millimetres.
+      EXPECT_NEAR(pa.distance, pb.distance, 5e-5) << "link " << mesh.links[static_cast<std::size_t>(l)].name;
       if (pb.distance > 1e-5) {
         EXPECT_FALSE(a.CollidesWithObject(l, X[static_cast<std::size_t>(l)]));
       } else if (b.CollidesWithObject(l, X[static_cast<std::size_t>(l)])) {
@@ -103,13 +105,14 @@ TEST(MeshLinks, ApproachFrameUsesTheMeshExtent) {
   double reach = 0, twin_reach = 0;
   const ApproachFrame f = HandApproachFrame(mesh, &reach, &scene);
   const ApproachFrame g = HandApproachFrame(twin, &twin_reach);
-  EXPECT_LT((f.p_HP - Eigen::Vector3d::Zero()).norm(), 1e-9) << f.p_HP.transpose();  // the palm's top face
-  EXPECT_LT((f.p_HP - g.p_HP).norm(), 1e-9);
-  EXPECT_NEAR(reach, 0.09, 1e-9);  // proximal 50 mm + distal 40 mm above the palm
-  EXPECT_NEAR(reach, twin_reach, 1e-9);
+  EXPECT_LT((f.p_HP - Eigen::Vector3d::Zero()).norm(), 1e-7) << f.p_HP.transpose();  // the palm's top face
+  EXPECT_LT((f.p_HP - g.p_HP).norm(), 1e-7);
+  // Proximal 50 mm + distal 40 mm above the palm (mesh coordinates are float32 in the readers: 1e-7 m).
+  EXPECT_NEAR(reach, 0.09, 1e-7);
+  EXPECT_NEAR(reach, twin_reach, 1e-7);
   // Palm mesh support along +z is its top face (z = 0), along -x its side (x = -55 mm).
-  EXPECT_NEAR(scene.MeshSupport(0, 0, Eigen::Vector3d::UnitZ()), 0.0, 1e-9);
-  EXPECT_NEAR(scene.MeshSupport(0, 0, -Eigen::Vector3d::UnitX()), 0.055, 1e-9);
+  EXPECT_NEAR(scene.MeshSupport(0, 0, Eigen::Vector3d::UnitZ()), 0.0, 1e-7);
+  EXPECT_NEAR(scene.MeshSupport(0, 0, -Eigen::Vector3d::UnitX()), 0.055, 1e-7);
   EXPECT_TRUE(std::isnan(scene.MeshSupport(0, 1, Eigen::Vector3d::UnitZ())));  // the flange is a cylinder
 }
 
