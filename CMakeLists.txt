@@ -41,6 +41,7 @@ find_package(NLopt REQUIRED CONFIG)                # NLopt::nlopt
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED CONFIG)             # assimp::assimp: COLLADA meshes (objects/src/assimp_reader.cc)
 find_package(Threads REQUIRED)
 # GLPK (libglpk-dev) ships no CMake config: one imported target, used only by quality/src/lp_glpk.cc.
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
