@@ -12,6 +12,9 @@ add_library(graspq_app STATIC
   commands/study.cc
   commands/compare_actuation.cc
   commands/rank.cc
+  commands/rank_output.cc
+  commands/rank_records.cc
+  io/candidates_json.cc
   commands/plan.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,11 +4,15 @@ graspq_add_library(experiments
   SOURCES
     src/actuation_benchmark.cc
     src/csv.cc
+    src/external_sort.cc
     src/hand_candidates.cc
+    src/line_reader.cc
     src/link_contacts.cc
     src/object_spec.cc
     src/paper_study.cc
+    src/progress.cc
     src/resources.cc
+    src/shard.cc
   PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects graspq::planner
   # Header-only and used in .cc files only: kept out of the exported interface (the installed package
   # config does not look for nlohmann_json).

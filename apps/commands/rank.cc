@@ -1,40 +1,43 @@
-// `graspq rank CANDIDATES.json`: scores many candidate grasps — contact sets (as for `graspq score`) or
-// hand configurations (hand + wrist pose + joints / pre-shape activation + object, closed and scored as
-// the planner does) — in parallel, and writes the ranked list as JSON and CSV with every measure and
-// status. Format: docs/formats/candidates.md.
-//
-// Contact sets are parsed with apps/io/grasp_json.h and scored as `graspq score` does: PCR / PGR through
-// the shared AddRobustnessMeasures (apps/io/robustness_json.h); Q_S / Q_F / Q_U with the same library calls
-// and options as score.cc (which keeps that code private, so the few calls are repeated here);
-// tests/apps/rank_cli_test.cc checks that every number is identical to `graspq score`'s.
+// `graspq rank CANDIDATES`: scores many candidate grasps — contact sets (as for `graspq score`) or hand
+// configurations (hand + wrist pose + joints / pre-shape activation + object, closed and scored as the
+// planner does) — streaming: a bounded window of candidates in flight across the worker threads
+// (experiments/ordered_stream.h), records emitted in input order as they complete. Outputs: the scored
+// stream (--stream PREFIX: PREFIX.jsonl + PREFIX.csv, resumable) and/or the ranked document of the best
+// --top K (a bounded heap; all candidates when neither --top nor --stream is given), and `--sort` of a
+// scored stream in bounded memory. Format: docs/formats/candidates.md. This file parses options and
+// wires the pieces: candidates (apps/io/candidates_json.h), per-candidate records (rank_records.h),
+// outputs (rank_output.h).
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
+#include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
-#include <set>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/rank_output.h"
+#include "commands/rank_records.h"
 #include "graspq/common/error.h"
 #include "graspq/common/version.h"
 #include "graspq/experiments/csv.h"
-#include "graspq/experiments/hand_candidates.h"
-#include "graspq/experiments/object_spec.h"
-#include "graspq/kinematics/urdf_loader.h"
+#include "graspq/experiments/ordered_stream.h"
+#include "graspq/experiments/progress.h"
+#include "graspq/experiments/shard.h"
+#include "graspq/experiments/top_k.h"
 #include "graspq/planner/parallel.h"
-#include "graspq/planner/planner.h"
-#include "graspq/planner/selection.h"
-#include "graspq/quality/epsilon.h"
-#include "graspq/quality/wrench_space.h"
-#include "io/grasp_json.h"
+#include "io/candidates_json.h"
 #include "io/output.h"
-#include "io/robustness_json.h"
 
 namespace graspq::app {
 namespace {
@@ -42,536 +45,401 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-const std::vector<std::string> kAllMeasures = {"Q_S", "Q_F", "Q_U", "PCR", "PGR"};
+/// Exit code of a run that finished but skipped candidates (numerical failures, invalid input with
+/// --on-error skip): every other candidate is in the outputs.
+constexpr int kExitCompletedWithFailures = 3;
+/// Failures listed in the summary (all are in the records).
+constexpr std::size_t kSummaryFailures = 100;
 
 struct RankArgs {
   std::string candidates;
+  std::string input_format = "auto";  // auto | json | jsonl
+  std::string defaults_file;
   std::string measures = "Q_S,Q_F,Q_U,PCR,PGR";
   std::string sort_by = "Q_F";
   std::string out_prefix, out_json, out_csv;
+  std::string stream_prefix;
+  std::string failures_dir;
+  std::string shard = "0/1";
+  std::string on_error = "stop";
+  bool resume = false;
+  bool sort = false;
+  std::size_t sort_chunk = 50000;
+  std::size_t window = 0;
+  std::size_t top_k = 0;  // 0: not given
+  int rows = 20;           // rows shown by --format table
   int threads = 0;
   bool quiet = false;
   OutputFormat format = OutputFormat::kJson;
-  int top = 20;  // rows shown by --format table
-  // Contact sets: the same overrides as `graspq score`.
-  std::string cone, force_bound;
-  int edges = 0;
-  double tolerance = -1.0;
-  int max_queries = 20000;
-  // PCR / PGR options shared with `graspq score` (apps/io/robustness_json.h).
-  RobustnessCliOptions robustness;
-  // Hand configurations.
+  RankScoring scoring;
   double friction = 0.5;
 };
 
-/// The top-level fields of a grasp document that the robustness parser owns (the list score.cc passes;
-/// "hand_jacobian" is shared: grasp_json reads it for realizable force bounds, robustness_json for PCR/PGR).
-const std::vector<std::string>& RobustnessFields() {
-  static const std::vector<std::string> fields{
-      "synergies",       "activated_synergies", "joint_stiffness", "contact_stiffness", "min_force",
-      "external_wrench", "pcr_method",          "bicchi_k",        "pgr_budget"};
-  return fields;
-}
-
-/// Hand-configuration fields of a candidate (and of "defaults").
-const std::vector<std::string>& HandFields() {
-  static const std::vector<std::string> fields{
-      "hand",  "sidecar", "object", "object_scale", "object_pose", "table_height", "wrist_pose", "q",
-      "activation", "close", "preshape", "synergies", "friction"};
-  return fields;
-}
-
-// ---- small JSON readers ---------------------------------------------------------------------------------
-
-double Number(const json& j, const std::string& where) {
-  GRASPQ_THROW_UNLESS(j.is_number() && std::isfinite(j.get<double>()), where, ": expected a finite number, got ",
-                      j.dump());
-  return j.get<double>();
-}
-
-std::vector<double> Numbers(const json& j, const std::string& where, std::size_t size = 0) {
-  GRASPQ_THROW_UNLESS(j.is_array(), where, ": expected a list of numbers, got ", j.dump());
-  GRASPQ_THROW_UNLESS(size == 0 || j.size() == size, where, ": expected ", size, " numbers, got ", j.size());
-  std::vector<double> v;
-  for (std::size_t i = 0; i < j.size(); ++i) v.push_back(Number(j[i], where + "[" + std::to_string(i) + "]"));
-  return v;
-}
-
-/// {"position": [x,y,z], "quaternion_wxyz": [w,x,y,z]} or {"matrix": 4 rows of 4} (the form `graspq plan`
-/// writes), lengths in m.
-Eigen::Isometry3d Pose(const json& j, const std::string& where) {
-  GRASPQ_THROW_UNLESS(j.is_object(), where, ": expected {\"position\", \"quaternion_wxyz\"} or {\"matrix\"}");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (j.contains("position") || j.contains("quaternion_wxyz")) {
-    if (j.contains("position")) {
-      const auto p = Numbers(j["position"], where + ".position", 3);
-      X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-    }
-    if (j.contains("quaternion_wxyz")) {
-      const auto q = Numbers(j["quaternion_wxyz"], where + ".quaternion_wxyz", 4);
-      Eigen::Quaterniond r(q[0], q[1], q[2], q[3]);
-      GRASPQ_THROW_UNLESS(r.norm() > 1e-9, where, ".quaternion_wxyz: zero quaternion");
-      X.linear() = r.normalized().toRotationMatrix();
-    }
-    return X;
-  }
-  GRASPQ_THROW_UNLESS(j.contains("matrix"), where, ": expected \"position\"/\"quaternion_wxyz\" or \"matrix\"");
-  const json& m = j["matrix"];
-  GRASPQ_THROW_UNLESS(m.is_array() && m.size() == 4, where, ".matrix: expected 4 rows");
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r) {
-    const auto row = Numbers(m[static_cast<std::size_t>(r)], where + ".matrix[" + std::to_string(r) + "]", 4);
-    for (int c = 0; c < 4; ++c) M(r, c) = row[static_cast<std::size_t>(c)];
-  }
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  GRASPQ_THROW_UNLESS((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0, where,
-                      ".matrix: the rotation block is not a rotation");
-  X.linear() = R;
-  X.translation() = M.topRightCorner<3, 1>();
-  return X;
-}
-
-std::string ResolvePath(const std::string& path, const std::filesystem::path& base) {
-  if (path.empty() || std::filesystem::path(path).is_absolute() || experiments::IsGeneratedObjectSpec(path)) {
-    return path;
-  }
-  return (base / path).lexically_normal().string();
-}
-
-// ---- candidates -----------------------------------------------------------------------------------------
-
-/// A group of hand candidates that share hand, object, scene and planner options.
-struct HandGroup {
-  std::unique_ptr<kinematics::HandModel> hand;
-  std::unique_ptr<objects::ObjectModel> object;
-  planner::PlanningScene scene;
-  planner::PlannerOptions options;
-  std::unique_ptr<planner::PlanningContext> context;
-  std::string hand_path, object_spec;
-};
-
-struct Candidate {
-  std::size_t index = 0;
-  json id;
-  std::string kind;    // "contacts" | "hand"
-  std::string where;   // "<file>: candidates[i]"
-  json doc;            // contact set: the grasp document
-  int group = -1;      // hand: index into groups
-  experiments::HandConfiguration config;
-};
-
-struct Row {
-  std::string status = "ok";
-  int contacts = 0;
-  std::map<std::string, json> measures;  // name -> {"value", "status", ...}
-  json extra = json::object();           // kind-specific details
-  double seconds = 0.0;
-};
-
-struct Loaded {
-  std::vector<Candidate> candidates;
-  std::deque<HandGroup> groups;
-};
-
-Loaded LoadCandidates(const RankArgs& a, const std::set<std::string>& measures) {
-  const std::string source = a.candidates == "-" ? "<stdin>" : a.candidates;
-  const json root = ParseJsonText(ReadFileOrStdin(a.candidates), source);
-  const std::filesystem::path base =
-      a.candidates == "-" ? std::filesystem::current_path() : std::filesystem::absolute(a.candidates).parent_path();
-  json list, defaults = json::object();
-  if (root.is_array()) {
-    list = root;
-  } else {
-    GRASPQ_THROW_UNLESS(root.is_object() && root.contains("candidates"), source,
-                        ": expected a list of candidates or an object with \"candidates\"");
-    for (const auto& [k, v] : root.items()) {
-      GRASPQ_THROW_UNLESS(k == "format" || k == "candidates" || k == "defaults", source, ": unknown field \"", k,
-                          "\" (expected format, defaults, candidates)");
-    }
-    if (root.contains("format")) {
-      GRASPQ_THROW_UNLESS(root["format"] == "graspq-candidates/1", source, ": format ", root["format"].dump(),
-                          " is not \"graspq-candidates/1\"");
-    }
-    list = root["candidates"];
-    if (root.contains("defaults")) {
-      defaults = root["defaults"];
-      GRASPQ_THROW_UNLESS(defaults.is_object(), source, ": defaults: expected an object");
-      for (const auto& [k, v] : defaults.items()) {
-        GRASPQ_THROW_UNLESS(std::find(HandFields().begin(), HandFields().end(), k) != HandFields().end(), source,
-                            ": defaults: unknown field \"", k, "\"");
-      }
-    }
-  }
-  GRASPQ_THROW_UNLESS(list.is_array() && !list.empty(), source, ": candidates: expected a non-empty list");
-
-  Loaded out;
-  std::map<std::string, int> group_of;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = source + ": candidates[" + std::to_string(i) + "]";
-    const json& c = list[i];
-    GRASPQ_THROW_UNLESS(c.is_object(), where, ": expected an object");
-    Candidate cand;
-    cand.index = i;
-    cand.where = where;
-    cand.id = c.contains("id") ? c["id"] : json(i);
-    GRASPQ_THROW_UNLESS(cand.id.is_string() || cand.id.is_number_integer(), where, ".id: expected a string or an integer");
-    const bool is_contacts = c.contains("grasp") || c.contains("contacts");
-    json h = defaults;
-    for (const auto& [k, v] : c.items()) {
-      if (k != "id" && k != "grasp" && !is_contacts) h[k] = v;
-    }
-    if (is_contacts) {
-      cand.kind = "contacts";
-      if (c.contains("grasp")) {
-        for (const auto& [k, v] : c.items()) {
-          GRASPQ_THROW_UNLESS(k == "id" || k == "grasp", where, ": unknown field \"", k,
-                              "\" beside \"grasp\" (expected id, grasp)");
-        }
-        cand.doc = c["grasp"];
-      } else {
-        cand.doc = c;
-        cand.doc.erase("id");
-      }
-      GRASPQ_THROW_UNLESS(cand.doc.is_object(), where, ".grasp: expected a grasp object");
-      out.candidates.push_back(cand);
-      continue;
-    }
-    cand.kind = "hand";
-    for (const auto& [k, v] : h.items()) {
-      GRASPQ_THROW_UNLESS(std::find(HandFields().begin(), HandFields().end(), k) != HandFields().end(), where,
-                          ": unknown field \"", k, "\" (a contact set has \"contacts\" or \"grasp\"; a hand "
-                          "configuration has hand, object, wrist_pose, q or activation, ...)");
-    }
-    GRASPQ_THROW_UNLESS(h.contains("hand") && h["hand"].is_string(), where, ": hand: expected a URDF path");
-    GRASPQ_THROW_UNLESS(h.contains("object") && h["object"].is_string(), where, ": object: expected a mesh file or "
-                        "generated object (sphere:R, box:XxYxZ, ...)");
-    GRASPQ_THROW_UNLESS(h.contains("wrist_pose"), where, ": wrist_pose: missing");
-    const std::string hand_path = ResolvePath(h["hand"].get<std::string>(), base);
-    const std::string sidecar =
-        h.contains("sidecar") ? ResolvePath(h["sidecar"].get<std::string>(), base) : std::string();
-    const std::string object = ResolvePath(h["object"].get<std::string>(), base);
-    const double scale = h.contains("object_scale") ? Number(h["object_scale"], where + ".object_scale") : 1.0;
-    const std::string preshape = h.contains("preshape") ? h["preshape"].get<std::string>() : "auto";
-    const int nz = h.contains("synergies") ? static_cast<int>(Number(h["synergies"], where + ".synergies")) : 2;
-    const double mu = h.contains("friction") ? Number(h["friction"], where + ".friction") : a.friction;
-    const std::string key = hand_path + "|" + sidecar + "|" + object + "|" + std::to_string(scale) + "|" +
-                            (h.contains("object_pose") ? h["object_pose"].dump() : "") + "|" +
-                            (h.contains("table_height") ? h["table_height"].dump() : "") + "|" + preshape + "|" +
-                            std::to_string(nz) + "|" + experiments::CsvNumber(mu);
-    auto it = group_of.find(key);
-    if (it == group_of.end()) {
-      HandGroup g;
-      g.hand_path = hand_path;
-      g.object_spec = object;
-      kinematics::LoadOptions lo;
-      lo.sidecar_path = sidecar;
-      g.hand = std::make_unique<kinematics::HandModel>(kinematics::LoadHand(hand_path, lo));
-      g.object = std::make_unique<objects::ObjectModel>(experiments::LoadObjectSpec(object, scale, where + ".object"));
-      if (h.contains("table_height")) {
-        g.scene = planner::ObjectOnTable(*g.object, Number(h["table_height"], where + ".table_height"));
-      }
-      if (h.contains("object_pose")) g.scene.X_WO = Pose(h["object_pose"], where + ".object_pose");
-      g.options.preshape.mode = preshape;
-      g.options.preshape.synergies = nz;
-      g.options.scoring.friction = mu;
-      if (a.robustness.pgr_max_evaluations >= 0) g.options.scoring.pgr_max_evaluations = a.robustness.pgr_max_evaluations;
-      if (!a.robustness.pcr_method.empty()) {
-        g.options.scoring.pcr.method = quality::ParsePcrMethod(a.robustness.pcr_method, "--pcr-method");
-      }
-      g.options.threads = 1;
-      g.context = std::make_unique<planner::PlanningContext>(*g.hand, *g.object, g.scene, g.options);
-      it = group_of.emplace(key, static_cast<int>(out.groups.size())).first;
-      out.groups.push_back(std::move(g));
-    }
-    cand.group = it->second;
-    const HandGroup& g = out.groups[static_cast<std::size_t>(cand.group)];
-    cand.config.X_WH = Pose(h["wrist_pose"], where + ".wrist_pose");
-    if (h.contains("close")) {
-      GRASPQ_THROW_UNLESS(h["close"].is_boolean(), where, ".close: expected true or false");
-      cand.config.close = h["close"].get<bool>();
-    }
-    GRASPQ_THROW_UNLESS(h.contains("q") != h.contains("activation"), where,
-                        ": give exactly one of q (joint values) and activation (pre-shape coordinates)");
-    if (h.contains("q")) {
-      const json& q = h["q"];
-      Eigen::VectorXd v = Eigen::VectorXd::Zero(g.hand->nq());
-      if (q.is_object()) {
-        v = g.hand->open_posture;
-        for (const auto& [name, value] : q.items()) v[g.hand->QIndex(name)] = Number(value, where + ".q." + name);
-      } else {
-        const auto n = Numbers(q, where + ".q", static_cast<std::size_t>(g.hand->nq()));
-        for (int k = 0; k < g.hand->nq(); ++k) v[k] = n[static_cast<std::size_t>(k)];
-      }
-      cand.config.q = v;
-    } else {
-      GRASPQ_THROW_UNLESS(cand.config.close, where, ": close = false needs q (an activation is always closed)");
-      const auto n = Numbers(h["activation"], where + ".activation",
-                             static_cast<std::size_t>(g.context->preshape().dimension()));
-      cand.config.activation = Eigen::Map<const Eigen::VectorXd>(n.data(), static_cast<Eigen::Index>(n.size()));
-    }
-    out.candidates.push_back(cand);
-  }
-  (void)measures;
-  return out;
-}
-
-// ---- scoring ---------------------------------------------------------------------------------------------
-
-json EpsilonMeasure(const quality::EpsilonResult& r) {
-  json m = QualityResultToJson(r);
-  m["force_closure"] = r.status == quality::EpsilonStatus::kForceClosure;
-  return m;
-}
-
-/// A contact set, with the calls and options of `graspq score`.
-Row ScoreContactSet(const Candidate& c, const RankArgs& a, const std::set<std::string>& measures) {
-  Row row;
-  GraspParseOptions po;
-  po.extra_fields = RobustnessFields();
-  ParsedGrasp parsed = ParseGraspDocument(c.doc, c.where, po);
-  quality::Grasp& g = parsed.grasp;
-  if (a.cone == "linear") g.cone.model = quality::ConeModel::kLinear;
-  if (a.cone == "exact") g.cone.model = quality::ConeModel::kExact;
-  if (a.edges > 0) g.cone.edges = a.edges;
-  if (a.force_bound == "normal") g.force_bound = quality::ForceBound::kNormal;
-  if (a.force_bound == "magnitude") g.force_bound = quality::ForceBound::kMagnitude;
-  g.cone.Validate();
-  const quality::WrenchConventions conv = quality::ResolveConventions(g);
-  row.contacts = static_cast<int>(g.contacts.size());
-  quality::EpsilonOptions eo;
-  if (a.tolerance >= 0.0) eo.relative_tolerance = a.tolerance;
-  eo.max_support_queries = a.max_queries;
-  for (quality::WrenchSpace space : {quality::WrenchSpace::kS, quality::WrenchSpace::kF, quality::WrenchSpace::kU}) {
-    const std::string name = quality::MeasureName(space);
-    if (!measures.count(name)) continue;
-    if (space == quality::WrenchSpace::kU && !g.actuation) continue;  // not applicable
-    row.measures[name] = EpsilonMeasure(quality::ComputeEpsilon(quality::BuildWrenchSpace(g, space), eo));
-  }
-  if (measures.count("PCR") || measures.count("PGR")) {
-    // The same function `graspq score` uses (apps/io/robustness_json.h); PCR is always computed with PGR.
-    RobustnessCliOptions cli = a.robustness;
-    cli.threads = 1;  // candidates run in parallel already
-    if (!measures.count("PGR")) cli.no_pgr = true;
-    json robust = json::object();
-    const json forces = AddRobustnessMeasures(c.doc, c.where, g.contacts, conv.reference_point, conv.torque_radius,
-                                              parsed.length_to_m, cli, &robust);
-    for (const auto& [k, v] : robust.items()) {
-      if (measures.count(k)) row.measures[k] = v;
-    }
-    if (!forces.is_null()) row.extra["internal_forces_dimension"] = forces.value("dimension", 0);
-  }
-  row.extra["conventions"] = ConventionsToJson(conv);
-  return row;
-}
-
-json Vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-
-/// A hand configuration, closed and scored as the planner does.
-Row ScoreHand(const Candidate& c, const HandGroup& g, const std::set<std::string>& measures) {
-  Row row;
-  const bool robustness = measures.count("PCR") || measures.count("PGR");
-  const experiments::HandEvaluation e =
-      experiments::EvaluateHandConfiguration(*g.context, *g.hand, *g.object, g.scene, g.options, c.config, robustness);
-  row.status = e.status;
-  row.contacts = static_cast<int>(e.contacts.size());
-  if (e.measures) {
-    const planner::GraspMeasures& m = *e.measures;
-    if (measures.count("Q_S")) row.measures["Q_S"] = EpsilonMeasure(m.q_s);
-    if (measures.count("Q_F")) row.measures["Q_F"] = EpsilonMeasure(m.q_f);
-    if (measures.count("Q_U")) row.measures["Q_U"] = EpsilonMeasure(m.q_u);
-    if (m.pcr && measures.count("PCR")) {
-      row.measures["PCR"] = PcrToJson(*m.pcr, g.options.scoring.pcr, e.model->robustness.torque_scale);
-    }
-    if (m.pgr && measures.count("PGR")) {
-      quality::PgrOptions po;
-      po.pcr = g.options.scoring.pcr;
-      po.max_evaluations = g.options.scoring.pgr_max_evaluations;
-      row.measures["PGR"] = PgrToJson(*m.pgr, po, e.model->robustness.torque_scale);
-    }
-  }
-  const Eigen::Quaterniond r(e.X_WH.linear());
-  json contacts = json::array();
-  for (std::size_t j = 0; j < e.contacts.size(); ++j) {
-    const auto& hc = e.contacts[j];
-    contacts.push_back({{"point", Vec(hc.p_W)},
-                        {"normal", Vec(hc.n_W)},
-                        {"link", g.hand->links[static_cast<std::size_t>(hc.link)].name},
-                        {"finger", g.hand->FingerName(hc.link)},
-                        {"max_force", e.model ? json(e.model->grasp.contacts[j].max_force) : json(nullptr)}});
-  }
-  row.extra = {{"hand", g.hand_path},
-               {"object", g.object_spec},
-               {"closing_status", e.closing_status},
-               {"retreat", e.retreat},
-               {"wrist_pose", {{"position", Vec(e.X_WH.translation())}, {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}}}},
-               {"q_preshape", Vec(e.q_preshape)},
-               {"q", Vec(e.q)},
-               {"hand_contacts", contacts}};
-  if (e.model) row.extra["actuation_rows"] = e.model->actuator_labels;
-  return row;
-}
-
-// ---- output ----------------------------------------------------------------------------------------------
-
-double SortKey(const Row& r, const std::string& measure) {
-  auto it = r.measures.find(measure);
-  if (it == r.measures.end() || !it->second.contains("value") || !it->second["value"].is_number()) {
-    return std::nan("");
-  }
-  return it->second["value"].get<double>();
-}
-
-std::string MeasureStatus(const json& m) { return m.contains("status") ? m["status"].get<std::string>() : ""; }
-
-std::string IdText(const json& id) { return id.is_string() ? id.get<std::string>() : id.dump(); }
-
-void ProgressBar(std::ostream& err, std::size_t done, std::size_t total, double seconds) {
-  const int width = 30;
-  const int filled = total ? static_cast<int>(width * done / total) : width;
-  err << "\r[" << std::string(static_cast<std::size_t>(filled), '#') << std::string(static_cast<std::size_t>(width - filled), ' ')
-      << "] " << done << "/" << total << "  " << std::fixed << std::setprecision(1) << seconds << " s" << std::flush;
-}
-
-int RunRank(const RankArgs& a, const CommandContext& ctx) {
+std::set<std::string> ParseMeasures(const RankArgs& a) {
   std::set<std::string> measures;
-  {
-    std::stringstream s(a.measures);
-    std::string m;
-    while (std::getline(s, m, ',')) {
-      GRASPQ_THROW_UNLESS(std::find(kAllMeasures.begin(), kAllMeasures.end(), m) != kAllMeasures.end(), "--measures: '",
-                          m, "' is not one of Q_S, Q_F, Q_U, PCR, PGR");
-      measures.insert(m);
-    }
-    if (a.robustness.no_pgr) measures.erase("PGR");
-    GRASPQ_THROW_UNLESS(!measures.empty(), "--measures: no measure given");
+  std::stringstream s(a.measures);
+  std::string m;
+  const auto& all = RankMeasureNames();
+  while (std::getline(s, m, ',')) {
+    GRASPQ_THROW_UNLESS(std::find(all.begin(), all.end(), m) != all.end(), "--measures: '", m,
+                        "' is not one of Q_S, Q_F, Q_U, PCR, PGR");
+    measures.insert(m);
   }
+  if (a.scoring.robustness.no_pgr) measures.erase("PGR");
+  GRASPQ_THROW_UNLESS(!measures.empty(), "--measures: no measure given");
   GRASPQ_THROW_UNLESS(measures.count(a.sort_by), "--sort-by ", a.sort_by, " must be one of the --measures (",
                       a.measures, ")");
-  const auto t0 = Clock::now();
-  const Loaded loaded = LoadCandidates(a, measures);
-  const std::size_t n = loaded.candidates.size();
-  std::vector<Row> rows(n);
-  const int threads = planner::ResolveThreads(a.threads);
-  const bool bar = ctx.err_is_tty && !a.quiet;
-  const std::size_t block = std::max<std::size_t>(static_cast<std::size_t>(threads) * 4, 8);
-  for (std::size_t start = 0; start < n; start += block) {
-    const std::size_t count = std::min(block, n - start);
-    planner::ParallelFor(count, threads, [&](std::size_t k, int) {
-      const Candidate& c = loaded.candidates[start + k];
-      const auto tc = Clock::now();
-      Row r = c.kind == "contacts" ? ScoreContactSet(c, a, measures)
-                                   : ScoreHand(c, loaded.groups[static_cast<std::size_t>(c.group)], measures);
-      r.seconds = std::chrono::duration<double>(Clock::now() - tc).count();
-      rows[start + k] = std::move(r);
-    });
-    if (bar) ProgressBar(*ctx.err, start + count, n, std::chrono::duration<double>(Clock::now() - t0).count());
-  }
-  if (bar) *ctx.err << "\n";
+  return measures;
+}
 
-  std::vector<double> keys;
-  for (const Row& r : rows) keys.push_back(SortKey(r, a.sort_by));
-  const std::vector<std::size_t> order = planner::RankByScore(keys);  // decreasing, ties by index, NaN last
+json Conventions() {
+  return {{"units", {{"length", "m"}, {"force", "N"}, {"Q", "N (moments divided by the torque radius)"}}},
+          {"contact_sets", "as graspq score: the file's conventions (docs/formats/grasp.md) and the --cone, "
+                           "--edges, --force-bound overrides"},
+          {"hand_configurations",
+           "as graspq plan: closing model, realizable force bounds, reference point = object centre of mass, "
+           "torque radius = object torque radius (docs/planner.md)"}};
+}
 
-  std::vector<std::string> columns;  // measure order as in kAllMeasures
-  for (const auto& m : kAllMeasures) {
-    if (measures.count(m)) columns.push_back(m);
+/// Everything that changes a record (checked by --resume).
+json OptionsJson(const RankArgs& a) {
+  const RankScoring& s = a.scoring;
+  return {{"cone", s.cone},
+          {"edges", s.edges},
+          {"force_bound", s.force_bound},
+          {"tolerance", s.tolerance},
+          {"max_queries", s.max_queries},
+          {"pcr_method", s.robustness.pcr_method},
+          {"pgr_max_evaluations", s.robustness.pgr_max_evaluations},
+          {"pgr_time_limit_s", s.robustness.pgr_time_limit_s},
+          {"friction", a.friction},
+          {"on_error", a.on_error}};
+}
+
+/// stdin copied to a temporary file (the input is read twice: validation, then scoring), removed at exit.
+class StdinCopy {
+ public:
+  StdinCopy() {
+    path_ = (std::filesystem::temp_directory_path() / ("graspq_rank_stdin_" + std::to_string(::getpid()))).string();
+    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+    GRASPQ_THROW_UNLESS(out.good(), "cannot buffer stdin in '", path_, "'");
+    out << std::cin.rdbuf();
   }
+  ~StdinCopy() { std::remove(path_.c_str()); }
+  StdinCopy(const StdinCopy&) = delete;
+  StdinCopy& operator=(const StdinCopy&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// One scored candidate on its way from a worker to the writers.
+struct Scored {
+  std::size_t index = 0;
+  std::string kind, status;
+  json record;
+  std::string line;  // record.dump()
+  double score = 0.0;
+};
+
+/// Counts and failures of a run.
+struct RunSummary {
+  std::size_t candidates = 0, in_shard = 0, resumed = 0, scored = 0, contact_sets = 0, hand_configurations = 0;
+  std::map<std::string, std::size_t> by_status;
+  json failures = json::array();
+  std::size_t failures_total = 0;
+
+  json ToJson(double seconds) const {
+    json j = {{"candidates", candidates},     {"in_shard", in_shard},           {"already_scored", resumed},
+              {"scored", scored},             {"by_status", by_status},         {"failures", failures_total},
+              {"failures_listed", failures},  {"seconds", seconds},
+              {"result", failures_total ? "completed with failures" : "completed"}};
+    return j;
+  }
+};
+
+std::string DefaultFailuresDir(const RankArgs& a) {
+  if (!a.failures_dir.empty()) return a.failures_dir;
+  if (!a.stream_prefix.empty()) return a.stream_prefix + ".failures";
+  if (!a.out_prefix.empty()) return a.out_prefix + ".failures";
+  if (!a.out_json.empty()) return a.out_json + ".failures";
+  return "graspq_rank_failures";
+}
+
+/// The ranked document (`graspq rank`'s JSON before streaming): the kept records, best first, with "rank".
+json RankedDocument(const RankArgs& a, const std::vector<std::string>& columns, const RunSummary& sum, int threads,
+                    std::vector<Scored>* best, double seconds) {
   json list = json::array();
-  std::string csv;
-  {
-    std::vector<std::string> header = {"rank", "index", "id", "kind", "status", "contacts"};
-    for (const auto& m : columns) {
-      header.push_back(m);
-      header.push_back(m + "_status");
-    }
-    header.push_back("seconds");
-    csv = experiments::CsvLine(header);
+  for (std::size_t r = 0; r < best->size(); ++r) {
+    json item = json::parse((*best)[r].line);
+    (*best)[r].line.clear();
+    item["rank"] = r + 1;
+    list.push_back(std::move(item));
   }
-  for (std::size_t r = 0; r < order.size(); ++r) {
-    const std::size_t i = order[r];
-    const Candidate& c = loaded.candidates[i];
-    const Row& row = rows[i];
-    json m = json::object();
-    for (const auto& [k, v] : row.measures) m[k] = v;
-    json item = {{"rank", r + 1},     {"index", c.index}, {"id", c.id},      {"kind", c.kind},
-                 {"status", row.status}, {"contacts", row.contacts}, {"measures", m}, {"seconds", row.seconds}};
-    for (const auto& [k, v] : row.extra.items()) item[k] = v;
-    list.push_back(item);
-    std::vector<std::string> fields = {std::to_string(r + 1), std::to_string(c.index), IdText(c.id), c.kind, row.status,
-                                       std::to_string(row.contacts)};
-    for (const auto& name : columns) {
-      auto it = row.measures.find(name);
-      if (it == row.measures.end()) {
-        fields.push_back("");
-        fields.push_back("not_applicable");
-      } else {
-        fields.push_back(it->second.contains("value") && it->second["value"].is_number()
-                             ? experiments::CsvNumber(it->second["value"].get<double>())
-                             : "");
-        fields.push_back(MeasureStatus(it->second));
-      }
-    }
-    fields.push_back(experiments::CsvNumber(row.seconds));
-    csv += experiments::CsvLine(fields);
-  }
-  std::size_t hand_count = 0;
-  for (const auto& c : loaded.candidates) hand_count += c.kind == "hand";
   json doc = {{"graspq", {{"version", kVersion}, {"command", "rank"}}},
               {"source", a.candidates},
               {"sort_by", a.sort_by},
               {"order", "decreasing " + a.sort_by + "; ties by input index; candidates without it last"},
               {"measures", columns},
-              {"counts", {{"candidates", n}, {"contact_sets", n - hand_count}, {"hand_configurations", hand_count}}},
+              {"counts",
+               {{"candidates", sum.scored + sum.resumed},
+                {"contact_sets", sum.contact_sets},
+                {"hand_configurations", sum.hand_configurations}}},
               {"threads", threads},
-              {"conventions",
-               {{"units", {{"length", "m"}, {"force", "N"}, {"Q", "N (moments divided by the torque radius)"}}},
-                {"contact_sets", "as graspq score: the file's conventions (docs/formats/grasp.md) and the --cone, "
-                                 "--edges, --force-bound overrides"},
-                {"hand_configurations",
-                 "as graspq plan: closing model, realizable force bounds, reference point = object centre of mass, "
-                 "torque radius = object torque radius (docs/planner.md)"}}},
-              {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
+              {"conventions", Conventions()},
+              {"seconds", seconds},
+              {"summary", sum.ToJson(seconds)},
               {"candidates", list}};
-  const std::string text = doc.dump(2) + "\n";
+  if (a.top_k > 0) doc["top"] = a.top_k;
+  return doc;
+}
+
+std::string RankedTable(const RankArgs& a, const std::vector<std::string>& columns, const json& doc) {
+  std::ostringstream t;
+  const json& list = doc["candidates"];
+  t << "graspq rank  " << a.candidates << ": " << doc["summary"]["scored"].get<std::size_t>() << " candidates, sorted by "
+    << a.sort_by << "\n\n";
+  t << std::left << std::setw(6) << "rank" << std::setw(8) << "index" << std::setw(16) << "id" << std::setw(10)
+    << "kind" << std::setw(20) << "status";
+  for (const auto& m : columns) t << std::setw(12) << m;
+  t << "\n";
+  for (std::size_t r = 0; r < list.size() && static_cast<int>(r) < a.rows; ++r) {
+    const json& item = list[r];
+    const std::string id = item["id"].is_string() ? item["id"].get<std::string>() : item["id"].dump();
+    t << std::left << std::setw(6) << r + 1 << std::setw(8) << item["index"].dump() << std::setw(16) << id.substr(0, 15)
+      << std::setw(10) << item["kind"].get<std::string>() << std::setw(20) << item["status"].get<std::string>();
+    for (const auto& m : columns) {
+      const double v = RecordScore(item, m);
+      std::ostringstream cell;
+      if (std::isnan(v)) {
+        cell << "-";
+      } else {
+        cell << std::setprecision(5) << v;
+      }
+      t << std::setw(12) << cell.str();
+    }
+    t << "\n";
+  }
+  if (static_cast<int>(list.size()) > a.rows) t << "... (" << list.size() - a.rows << " more; --rows N)\n";
+  return t.str();
+}
+
+std::string SummaryText(const json& s) {
+  std::ostringstream t;
+  t << "graspq rank: " << s["result"].get<std::string>() << ": " << s["scored"] << " scored";
+  if (s["already_scored"].get<std::size_t>() > 0) t << " (+" << s["already_scored"] << " already scored)";
+  t << " in " << std::fixed << std::setprecision(1) << s["seconds"].get<double>() << " s;";
+  for (const auto& [status, n] : s["by_status"].items()) t << " " << status << " " << n;
+  t << "\n";
+  for (const auto& f : s["failures_listed"]) {
+    t << "  candidate " << f["index"] << " (" << f["where"].get<std::string>() << "): " << f["status"].get<std::string>()
+      << ": " << f["error"].get<std::string>();
+    if (f.contains("reproduce")) t << "\n    reproduce: " << f["reproduce"].get<std::string>();
+    t << "\n";
+  }
+  return t.str();
+}
+
+int RunSort(const RankArgs& a, const CommandContext& ctx) {
+  GRASPQ_THROW_UNLESS(!a.out_prefix.empty() || !a.out_json.empty() || !a.out_csv.empty(),
+                      "--sort: give --out PREFIX (writes PREFIX.jsonl and PREFIX.csv), --out-json or --out-csv");
+  const std::string jsonl = !a.out_json.empty() ? a.out_json : (a.out_prefix.empty() ? "" : a.out_prefix + ".jsonl");
+  const std::string csv = !a.out_csv.empty() ? a.out_csv : (a.out_prefix.empty() ? "" : a.out_prefix + ".csv");
+  for (const std::string& out : {jsonl, csv}) {
+    std::error_code ec;
+    GRASPQ_THROW_UNLESS(out.empty() || !std::filesystem::equivalent(out, a.candidates, ec), "output file '", out,
+                        "' is the input itself; choose another --out");
+  }
+  experiments::ExternalSortOptions so;
+  so.max_lines_in_memory = a.sort_chunk;
+  const auto t0 = Clock::now();
+  const auto stats = SortScoredStream(a.candidates, a.sort_by, jsonl, csv, so);
+  const json out = {{"graspq", {{"version", kVersion}, {"command", "rank --sort"}}},
+                    {"source", a.candidates},
+                    {"sort_by", a.sort_by},
+                    {"records", stats.lines},
+                    {"temporary_runs", stats.runs},
+                    {"merge_passes", stats.merge_passes},
+                    {"outputs", {{"jsonl", jsonl}, {"csv", csv}}},
+                    {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  *ctx.out << out.dump(2) << "\n";
+  return 0;
+}
+
+int RunRank(const RankArgs& a, const CommandContext& ctx) {
+  RankArgs args = a;
+  args.scoring.measures = ParseMeasures(a);
+  if (a.sort) return RunSort(a, ctx);
+  GRASPQ_THROW_UNLESS(!a.resume || !a.stream_prefix.empty(), "--resume needs --stream PREFIX (the scored stream to "
+                      "continue)");
+  const experiments::ShardSpec shard = experiments::ParseShard(a.shard);
+  const bool skip_invalid = a.on_error == "skip";
+  std::vector<std::string> columns;  // measure order as in RankMeasureNames
+  for (const auto& m : RankMeasureNames()) {
+    if (args.scoring.measures.count(m)) columns.push_back(m);
+  }
+  const std::string jsonl_path = a.stream_prefix.empty() ? "" : a.stream_prefix + ".jsonl";
+  const std::string stream_csv = a.stream_prefix.empty() ? "" : a.stream_prefix + ".csv";
   const std::string json_path = !a.out_json.empty() ? a.out_json : (a.out_prefix.empty() ? "" : a.out_prefix + ".json");
   const std::string csv_path = !a.out_csv.empty() ? a.out_csv : (a.out_prefix.empty() ? "" : a.out_prefix + ".csv");
-  for (const std::string& out : {json_path, csv_path}) {
+  std::optional<StdinCopy> stdin_copy;
+  if (a.candidates == "-") stdin_copy.emplace();
+  const std::string input = stdin_copy ? stdin_copy->path() : a.candidates;
+  const std::string display = stdin_copy ? "<stdin>" : a.candidates;
+  for (const std::string& out : {json_path, csv_path, jsonl_path, stream_csv}) {
     std::error_code ec;
-    GRASPQ_THROW_UNLESS(out.empty() || a.candidates == "-" || !std::filesystem::equivalent(out, a.candidates, ec),
-                        "output file '", out, "' is the candidates file itself; choose another --out");
+    GRASPQ_THROW_UNLESS(out.empty() || !std::filesystem::equivalent(out, input, ec), "output file '", out,
+                        "' is the candidates file itself; choose another --out");
   }
-  if (!json_path.empty()) WriteFileAtomically(json_path, text);
-  if (!csv_path.empty()) WriteFileAtomically(csv_path, csv);
+  const CandidatesFormat format = a.input_format == "jsonl"  ? CandidatesFormat::kJsonLines
+                                  : a.input_format == "json" ? CandidatesFormat::kDocument
+                                                             : GuessCandidatesFormat(a.candidates);
+  const std::filesystem::path base =
+      stdin_copy ? std::filesystem::current_path() : std::filesystem::absolute(a.candidates).parent_path();
+  CandidateSettings cs;
+  cs.friction = a.friction;
+  cs.robustness = a.scoring.robustness;
+  CandidateParser parser(base, cs);
+  const auto t0 = Clock::now();
+
+  // Pass 1: validate every candidate before any work (with --on-error stop the first bad one is exit 2)
+  // and count them for the progress bar. One candidate in memory at a time (JSON Lines).
+  RunSummary sum;
+  {
+    CandidateSource check(input, display, format, a.defaults_file, &parser);
+    while (std::optional<Candidate> c = check.Next(skip_invalid)) {
+      ++sum.candidates;
+      if (shard.Contains(c->index)) ++sum.in_shard;
+    }
+  }
+  const json header = {{"version", kVersion},   {"source", a.candidates},  {"measures", columns},
+                       {"sort_by", a.sort_by},  {"shard", shard.ToString()}, {"options", OptionsJson(a)},
+                       {"conventions", Conventions()}};
+  ResumeState resume;
+  if (a.resume) resume = PrepareResume(jsonl_path, stream_csv, header, columns);
+  std::optional<ScoredStreamWriter> stream;
+  if (!jsonl_path.empty()) stream.emplace(jsonl_path, stream_csv, header, columns, a.resume && resume.records > 0);
+
+  // The ranked document: the --top K best, or every record when there is no scored stream to sort later.
+  const bool ranked = a.top_k > 0 || a.stream_prefix.empty();
+  experiments::TopK<Scored> best(a.top_k > 0 ? a.top_k : std::numeric_limits<std::size_t>::max());
+  const int threads = planner::ResolveThreads(a.threads);
+  const std::string failures_dir = DefaultFailuresDir(a);
+  const bool bar = ctx.err_is_tty && !a.quiet;
+  const std::size_t todo = sum.in_shard;
+  auto last_bar = Clock::now();
+
+  // Pass 2: score. The source is read on this thread; candidates of other shards and those already in
+  // the stream are skipped before they enter the window.
+  CandidateSource source(input, display, format, a.defaults_file, &parser);
+  std::function<std::optional<Candidate>()> next = [&]() -> std::optional<Candidate> {
+    while (std::optional<Candidate> c = source.Next(skip_invalid)) {
+      if (!shard.Contains(c->index)) continue;
+      if (resume.Done(c->index)) {
+        ++sum.resumed;
+        continue;
+      }
+      return c;
+    }
+    return std::nullopt;
+  };
+  std::function<Scored(Candidate&)> work = [&](Candidate& c) {
+    Scored s;
+    s.index = c.index;
+    s.kind = c.kind;
+    if (c.kind == "invalid") {
+      s.record = InvalidRecord(c);
+    } else {
+      try {
+        s.record = ScoreCandidate(c, args.scoring);
+      } catch (const InputError& e) {
+        if (!skip_invalid) throw;  // --on-error stop: bad values found while scoring stop the run (exit 2)
+        c.error = e.what();
+        s.record = InvalidRecord(c);
+      } catch (const std::exception& e) {  // a numerical failure or internal error stays local
+        s.record = FailureRecord(c, e.what(), WriteReproducer(c, args.scoring, failures_dir), args.scoring);
+      }
+    }
+    s.status = s.record["status"].get<std::string>();
+    s.line = s.record.dump();
+    s.score = RecordScore(s.record, a.sort_by);
+    return s;
+  };
+  std::function<void(Scored&&)> emit = [&](Scored&& s) {
+    ++sum.scored;
+    ++sum.by_status[s.status];
+    sum.contact_sets += s.kind == "contacts";
+    sum.hand_configurations += s.kind == "hand";
+    if (s.status == "numerical_failure" || s.status == "invalid_input") {
+      ++sum.failures_total;
+      if (sum.failures.size() < kSummaryFailures) {
+        json f = {{"index", s.index},
+                  {"id", s.record["id"]},
+                  {"status", s.status},
+                  {"where", s.record.contains("line") ? display + ": line " + s.record["line"].dump()
+                                                      : display + ": candidates[" + std::to_string(s.index) + "]"},
+                  {"error", s.record["error"]}};
+        for (const char* k : {"reproducer", "reproduce"}) {
+          if (s.record.contains(k)) f[k] = s.record[k];
+        }
+        sum.failures.push_back(f);
+      }
+    }
+    if (stream) stream->Write(s.record, s.line);
+    if (ranked) {
+      const double score = s.score;
+      const std::size_t index = s.index;
+      s.record = json();  // keep the compact text only; parsed again for the ranked document
+      best.Push(score, index, std::move(s));
+    }
+    const auto now = Clock::now();
+    if (bar && (now - last_bar > std::chrono::milliseconds(200) || sum.scored + sum.resumed == todo)) {
+      last_bar = now;
+      *ctx.err << "\r" << experiments::FormatProgress(sum.scored + sum.resumed, todo,
+                                                      std::chrono::duration<double>(now - t0).count())
+               << std::flush;
+    }
+  };
+  experiments::OrderedStreamOptions so;
+  so.threads = threads;
+  so.window = a.window;
+  experiments::StreamInOrder<Candidate, Scored>(next, work, emit, so);
+  if (bar) *ctx.err << "\n";
+  if (stream) stream->Close();
+
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const json summary = sum.ToJson(seconds);
+  std::string text;
+  json doc;
+  if (ranked) {
+    std::vector<Scored> list = best.TakeSorted();
+    doc = RankedDocument(a, columns, sum, threads, &list, seconds);
+    if (!jsonl_path.empty()) doc["stream"] = {{"jsonl", jsonl_path}, {"csv", stream_csv}};
+    text = doc.dump(2) + "\n";
+    if (!json_path.empty()) WriteFileAtomically(json_path, text);
+    if (!csv_path.empty()) {
+      std::string csv = experiments::CsvLine(RecordCsvHeader(columns, true));
+      for (const auto& item : doc["candidates"]) csv += experiments::CsvLine(RecordCsvFields(item, columns, true));
+      WriteFileAtomically(csv_path, csv);
+    }
+  } else {
+    doc = {{"graspq", {{"version", kVersion}, {"command", "rank"}}},
+           {"source", a.candidates},
+           {"stream", {{"jsonl", jsonl_path}, {"csv", stream_csv}}},
+           {"shard", shard.ToString()},
+           {"threads", threads},
+           {"summary", summary}};
+    text = doc.dump(2) + "\n";
+  }
+  // Final results are complete here (`doc`, and the stream files): the place for further consumers.
   if (a.format == OutputFormat::kJson) {
     *ctx.out << text;
   } else {
-    std::ostringstream t;
-    t << "graspq rank  " << a.candidates << ": " << n << " candidates, sorted by " << a.sort_by << "\n\n";
-    t << std::left << std::setw(6) << "rank" << std::setw(8) << "index" << std::setw(16) << "id" << std::setw(10)
-      << "kind" << std::setw(20) << "status";
-    for (const auto& m : columns) t << std::setw(12) << m;
-    t << "\n";
-    for (std::size_t r = 0; r < order.size() && static_cast<int>(r) < a.top; ++r) {
-      const std::size_t i = order[r];
-      t << std::left << std::setw(6) << r + 1 << std::setw(8) << i << std::setw(16)
-        << IdText(loaded.candidates[i].id).substr(0, 15) << std::setw(10) << loaded.candidates[i].kind << std::setw(20)
-        << rows[i].status;
-      for (const auto& m : columns) {
-        const double v = SortKey(rows[i], m);
-        std::ostringstream cell;
-        if (std::isnan(v)) {
-          cell << "-";
-        } else {
-          cell << std::setprecision(5) << v;
-        }
-        t << std::setw(12) << cell.str();
-      }
-      t << "\n";
-    }
-    if (static_cast<int>(order.size()) > a.top) t << "... (" << order.size() - a.top << " more; --top N)\n";
-    *ctx.out << t.str();
+    *ctx.out << (ranked ? RankedTable(a, columns, doc) : std::string()) << SummaryText(summary);
   }
-  return 0;
+  if (!a.quiet && (sum.failures_total > 0 || !ranked) && a.format == OutputFormat::kJson) *ctx.err << SummaryText(summary);
+  return sum.failures_total > 0 ? kExitCompletedWithFailures : 0;
 }
 
 }  // namespace
@@ -579,34 +447,61 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
 void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
   auto* cmd = app.add_subcommand(
       "rank",
-      "Score and rank many candidate grasps (contact sets or hand configurations) with every measure, in "
-      "parallel; ranked list as JSON and CSV (docs/formats/candidates.md)");
+      "Score and rank many candidate grasps (contact sets or hand configurations) with every measure, streaming "
+      "across threads; ranked list and scored stream as JSON / JSON Lines and CSV (docs/formats/candidates.md). "
+      "Exit code 3: completed, but some candidates failed (listed in the summary, with reproducers)");
   auto a = std::make_shared<RankArgs>();
-  cmd->add_option("candidates", a->candidates, "Candidates JSON file (docs/formats/candidates.md), or - for stdin")
+  cmd->add_option("candidates", a->candidates,
+                  "Candidates: a JSON document or JSON Lines (*.jsonl) (docs/formats/candidates.md), - for stdin; "
+                  "with --sort, a scored stream (*.jsonl of --stream)")
       ->required();
+  cmd->add_option("--input-format", a->input_format, "auto (by extension: .jsonl/.ndjson = JSON Lines), json, jsonl")
+      ->check(CLI::IsMember({"auto", "json", "jsonl"}));
+  cmd->add_option("--defaults", a->defaults_file, "JSON file with the hand-configuration defaults (JSON Lines input)");
   cmd->add_option("--measures", a->measures, "Comma list of Q_S, Q_F, Q_U, PCR, PGR (default all)");
   cmd->add_option("--sort-by", a->sort_by, "Measure to rank by, decreasing (default Q_F)");
-  cmd->add_option("--out", a->out_prefix, "Write PREFIX.json and PREFIX.csv (atomically)");
-  cmd->add_option("--out-json", a->out_json, "Write the ranked list as JSON to this file");
+  cmd->add_option("--out", a->out_prefix, "Ranked outputs: write PREFIX.json and PREFIX.csv (atomically); with "
+                                          "--sort, PREFIX.jsonl and PREFIX.csv");
+  cmd->add_option("--out-json", a->out_json, "Write the ranked list as JSON to this file (--sort: JSON Lines)");
   cmd->add_option("--out-csv", a->out_csv, "Write the ranked list as CSV to this file");
+  cmd->add_option("--stream", a->stream_prefix,
+                  "Scored stream: PREFIX.jsonl and PREFIX.csv, every candidate in input order, written as results "
+                  "complete (memory independent of the number of candidates); without --top no ranked list is kept");
+  cmd->add_option("--top", a->top_k, "Keep only the K best (bounded heap) in the ranked list")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rows", a->rows, "Rows shown by --format table (default 20)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--sort", a->sort, "Sort a scored stream (the positional file) by --sort-by in bounded memory "
+                                   "(temporary files); writes --out PREFIX.jsonl / .csv");
+  cmd->add_option("--sort-chunk", a->sort_chunk, "--sort: records held in memory per sorted run (default 50000)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--shard", a->shard, "Score only shard I of N (candidate index mod N = I, 0 <= I < N)");
+  cmd->add_flag("--resume", a->resume, "Continue --stream PREFIX: skip candidates already scored in it");
+  cmd->add_option("--on-error", a->on_error,
+                  "Invalid candidates: stop (default: exit 2 before any work) or skip (record invalid_input and go on); "
+                  "numerical failures are always recorded and skipped")
+      ->check(CLI::IsMember({"stop", "skip"}));
+  cmd->add_option("--failures-dir", a->failures_dir,
+                  "Where reproducer files of failed candidates go (default PREFIX.failures beside the output)");
+  cmd->add_option("--window", a->window, "Candidates in flight at most (default 4 x threads, at least 8)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores; the output does not depend on it)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--quiet", a->quiet, "No progress bar");
-  cmd->add_option("--top", a->top, "Rows shown by --format table (default 20)")->check(CLI::PositiveNumber);
-  cmd->add_option("--cone", a->cone, "Contact sets: override the friction-cone model (linear or exact)")
+  cmd->add_flag("--quiet", a->quiet, "No progress bar, no summary on stderr");
+  cmd->add_option("--cone", a->scoring.cone, "Contact sets: override the friction-cone model (linear or exact)")
       ->check(CLI::IsMember({"linear", "exact"}));
-  cmd->add_option("--edges", a->edges, "Contact sets: override the linear-cone edges (3..4096)")->check(CLI::Range(3, 4096));
-  cmd->add_option("--force-bound", a->force_bound, "Contact sets: override the force bound (normal or magnitude)")
+  cmd->add_option("--edges", a->scoring.edges, "Contact sets: override the linear-cone edges (3..4096)")
+      ->check(CLI::Range(3, 4096));
+  cmd->add_option("--force-bound", a->scoring.force_bound, "Contact sets: override the force bound (normal or magnitude)")
       ->check(CLI::IsMember({"normal", "magnitude"}));
-  cmd->add_option("--tolerance", a->tolerance, "Relative tolerance of Q (default 1e-9 linear, 1e-6 exact cones)")
+  cmd->add_option("--tolerance", a->scoring.tolerance, "Relative tolerance of Q (default 1e-9 linear, 1e-6 exact cones)")
       ->check(CLI::Range(0.0, 0.999999));
-  cmd->add_option("--max-queries", a->max_queries, "Support-query budget per measure (default 20000)")
+  cmd->add_option("--max-queries", a->scoring.max_queries, "Support-query budget per measure (default 20000)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--friction", a->friction, "Hand configurations: friction coefficient unless the file gives one")
       ->check(CLI::NonNegativeNumber);
   // --pcr-method, --pgr-max-evaluations, --pgr-time-limit, --pgr-threads, --no-pgr (as `graspq score`); for hand
   // configurations the PGR budget defaults to the planner's (400 evaluations).
-  AddRobustnessOptions(*cmd, &a->robustness);
+  AddRobustnessOptions(*cmd, &a->scoring.robustness);
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunRank(*a, ctx); }; });
 }

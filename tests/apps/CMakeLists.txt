@@ -37,6 +37,7 @@ add_dependencies(plan_cli_tests graspq_cli)
 graspq_add_test(experiments_cli_tests
   SOURCES
     rank_cli_test.cc
+    rank_records_test.cc
     compare_actuation_cli_test.cc
     study_cli_test.cc
   LIBS graspq_app)
@@ -48,3 +49,13 @@ graspq_add_test(score_robustness_tests
     score_robustness_test.cc
   LIBS graspq_app)
 add_dependencies(score_robustness_tests graspq_cli)
+
+# `graspq rank` at 10^5 candidates: peak RSS of the child process. Not in the sanitizer build (RSS there is
+# ASan's shadow memory, and the run is 10x slower).
+if(NOT GRASPQ_SANITIZE)
+  graspq_add_test(rank_scale_cli_tests
+    SOURCES
+      rank_scale_cli_test.cc
+    LIBS graspq_app)
+  add_dependencies(rank_scale_cli_tests graspq_cli)
+endif()

@@ -1,5 +1,6 @@
 // `graspq rank`: reproduces `graspq score` for every contact-set candidate, sorts correctly, reproduces
-// `graspq plan` for hand configurations, and reports bad input.
+// `graspq plan` for hand configurations, and reports bad input; the streaming paths (JSON Lines input,
+// --stream, --top, --sort, --shard, --resume, --on-error, failure records) give the same records.
 #include <gtest/gtest.h>
 
 #include "scratch_dir.h"
@@ -108,9 +109,9 @@ TEST(RankCli, SortByAMeasureSomeCandidatesLackPutsThemLast) {
   EXPECT_EQ(list.back()["id"], "soft_face_centres");  // no actuation matrix: no Q_U
   EXPECT_FALSE(list.back()["measures"].contains("Q_U"));
   EXPECT_FALSE(list.front()["measures"].contains("Q_S"));
-  const CliResult t = RunCli("rank " + Quote(path) + " --format table --top 2");
+  const CliResult t = RunCli("rank " + Quote(path) + " --format table --rows 2");
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  EXPECT_NE(t.out.find("(3 more; --top N)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("(3 more; --rows N)"), std::string::npos) << t.out;
 }
 
 TEST(RankCli, HandConfigurationsReproduceThePlanner) {
@@ -175,6 +176,240 @@ TEST(RankCli, BadInputIsExitTwoNamingTheCandidate) {
   const CliResult h = RunCli("rank " + Quote(hp));
   EXPECT_EQ(h.exit_code, 2);
   EXPECT_NE(h.err.find("candidates[0]: give exactly one of q"), std::string::npos) << h.err;
+}
+
+// ---- streaming ------------------------------------------------------------------------------------------
+
+/// `j` without timings ("seconds" at any depth: the only fields that differ between two runs) and without
+/// the fields that depend on the output form ("rank", "line").
+json Untimed(json j) {
+  if (j.is_object()) {
+    for (const char* k : {"seconds", "rank", "line"}) j.erase(k);
+    for (auto& [k, v] : j.items()) v = Untimed(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) v = Untimed(v);
+  }
+  return j;
+}
+
+/// The lines of a JSON Lines file, parsed.
+std::vector<json> ReadJsonLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<json> out;
+  std::string line;
+  while (std::getline(in, line)) out.push_back(json::parse(line));
+  return out;
+}
+
+/// The records of a scored stream (after its header line).
+std::vector<json> StreamRecords(const std::string& path) {
+  std::vector<json> lines = ReadJsonLines(path);
+  EXPECT_FALSE(lines.empty()) << path;
+  if (lines.empty()) return lines;
+  EXPECT_TRUE(lines.front().contains("graspq_rank")) << lines.front().dump();
+  lines.erase(lines.begin());
+  return lines;
+}
+
+void WriteLines(const std::string& path, const std::vector<std::string>& lines, bool final_newline = true) {
+  std::ofstream out(path, std::ios::binary);
+  for (std::size_t i = 0; i < lines.size(); ++i) out << lines[i] << (i + 1 < lines.size() || final_newline ? "\n" : "");
+}
+
+std::string HandPath() { return Data("hands/adaptive_gripper_3f/adaptive_gripper_3f.urdf"); }
+
+/// The bundled example grasps, the duplicate of fig1, and two hand configurations (one far from the
+/// object: no contact), as a candidates document and as JSON Lines (defaults on the first line).
+struct Inputs {
+  std::string document, jsonl;
+  std::size_t count = 0;
+};
+Inputs WriteMixedCandidates() {
+  json c = json::array();
+  for (const auto& g : kGrasps) c.push_back({{"id", g}, {"grasp", ReadJson(Data("grasps/" + g + ".json"))}});
+  json dup = ReadJson(Data("grasps/fig1_three_contacts.json"));
+  dup["id"] = "fig1_again";
+  c.push_back(dup);
+  c.push_back({{"id", "far"}, {"wrist_pose", {{"position", {1, 1, 1}}}}, {"q", json::object()}});
+  c.push_back({{"id", 77}, {"wrist_pose", {{"position", {0, 0, 0.3}}}}, {"q", json::object()}, {"close", false}});
+  const json defaults = {{"hand", HandPath()}, {"object", "cylinder:0.03x0.1"}};
+  Inputs in;
+  in.count = c.size();
+  in.document = Temp("mixed.json");
+  std::ofstream(in.document) << json({{"defaults", defaults}, {"candidates", c}}).dump(1);
+  in.jsonl = Temp("mixed.jsonl");
+  std::vector<std::string> lines = {json({{"defaults", defaults}}).dump()};
+  for (const auto& x : c) lines.push_back(x.dump());
+  WriteLines(in.jsonl, lines);
+  return in;
+}
+
+TEST(RankCliStream, JsonLinesStreamTopAndSortEqualTheRankedDocument) {
+  const Inputs in = WriteMixedCandidates();
+  const CliResult a = RunCli("rank " + Quote(in.document) + " --threads 1 --measures Q_S,Q_F,Q_U,PCR");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const json ranked = json::parse(a.out).at("candidates");
+  ASSERT_EQ(ranked.size(), in.count);
+  std::map<std::size_t, json> by_index;
+  for (const auto& item : ranked) by_index[item.at("index").get<std::size_t>()] = Untimed(item);
+
+  // The scored stream: every record in input order, equal to the ranked document's, for any thread count.
+  const std::string p = Temp("stream_a"), q = Temp("stream_b");
+  const CliResult b = RunCli("rank " + Quote(in.jsonl) + " --threads 2 --measures Q_S,Q_F,Q_U,PCR --stream " + Quote(p));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(json::parse(b.out).at("summary").at("scored"), in.count);
+  const std::vector<json> stream = StreamRecords(p + ".jsonl");
+  ASSERT_EQ(stream.size(), in.count);
+  for (std::size_t i = 0; i < stream.size(); ++i) {
+    EXPECT_EQ(stream[i].at("index"), i);
+    EXPECT_EQ(stream[i].at("line"), i + 2);  // line 1 holds the defaults
+    EXPECT_EQ(Untimed(stream[i]), by_index.at(i)) << i;
+  }
+  const CliResult c = RunCli("rank " + Quote(in.jsonl) + " --threads 3 --window 1 --measures Q_S,Q_F,Q_U,PCR --stream " +
+                             Quote(q));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const std::vector<json> again = StreamRecords(q + ".jsonl");
+  ASSERT_EQ(again.size(), stream.size());
+  for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(Untimed(again[i]), Untimed(stream[i]));
+  std::istringstream csv(ReadText(p + ".csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "index,id,kind,status,contacts,Q_S,Q_S_status,Q_F,Q_F_status,Q_U,Q_U_status,PCR,PCR_status,seconds");
+  for (std::size_t i = 0; i < in.count; ++i) {
+    ASSERT_TRUE(std::getline(csv, row));
+    EXPECT_EQ(row.rfind(std::to_string(i) + ",", 0), 0u) << row;
+  }
+
+  // --sort of the stream gives the ranked document's order and records.
+  const std::string s = Temp("sorted");
+  const CliResult d = RunCli("rank " + Quote(p + ".jsonl") + " --sort --sort-chunk 2 --out " + Quote(s));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_EQ(json::parse(d.out).at("temporary_runs"), 4);  // 8 records, 2 per run: really external
+  const std::vector<json> sorted = StreamRecords(s + ".jsonl");
+  ASSERT_EQ(sorted.size(), ranked.size());
+  for (std::size_t r = 0; r < sorted.size(); ++r) {
+    EXPECT_EQ(sorted[r].at("rank"), r + 1);
+    EXPECT_EQ(Untimed(sorted[r]), Untimed(ranked[r])) << r;
+  }
+  // The sorted CSV equals the ranked document's CSV but for the timings.
+  const std::string o = Temp("ranked_out");
+  ASSERT_EQ(RunCli("rank " + Quote(in.document) + " --measures Q_S,Q_F,Q_U,PCR --out " + Quote(o)).exit_code, 0);
+  auto without_seconds = [](const std::string& text) {
+    std::istringstream ss(text);
+    std::string l, out;
+    while (std::getline(ss, l)) out += l.substr(0, l.rfind(',')) + "\n";
+    return out;
+  };
+  EXPECT_EQ(without_seconds(ReadText(s + ".csv")), without_seconds(ReadText(o + ".csv")));
+
+  // --top K: the first K of the ranking, from a bounded heap.
+  const CliResult e = RunCli("rank " + Quote(in.jsonl) + " --top 3 --threads 2 --measures Q_S,Q_F,Q_U,PCR");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const json top = json::parse(e.out);
+  ASSERT_EQ(top.at("candidates").size(), 3u);
+  EXPECT_EQ(top.at("counts").at("candidates"), in.count);
+  for (std::size_t r = 0; r < 3; ++r) EXPECT_EQ(Untimed(top["candidates"][r]), Untimed(ranked[r])) << r;
+}
+
+TEST(RankCliStream, MalformedLinesNameTheLineAndStopBeforeAnyWork) {
+  const json fig1 = ReadJson(Data("grasps/fig1_three_contacts.json"));
+  const std::string path = Temp("bad.jsonl");
+  WriteLines(path, {json({{"id", "good"}, {"grasp", fig1}}).dump(), "", "{\"contacts\": [", json({{"grasp", fig1}}).dump(),
+                    R"({"id": "typo", "contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1]}], "torque_raduis": 1})"});
+  const std::string p = Temp("bad_out");
+  const CliResult r = RunCli("rank " + Quote(path) + " --stream " + Quote(p));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.jsonl: line 3: not valid JSON"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::ifstream(p + ".jsonl").good()) << "work started before the input was validated";
+
+  const CliResult s = RunCli("rank " + Quote(path) + " --on-error skip --stream " + Quote(p));
+  EXPECT_EQ(s.exit_code, 3) << s.err;  // completed with failures
+  EXPECT_NE(s.err.find("completed with failures"), std::string::npos) << s.err;
+  const std::vector<json> records = StreamRecords(p + ".jsonl");
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(records[0]["status"], "ok");
+  EXPECT_EQ(records[1]["status"], "invalid_input");
+  EXPECT_EQ(records[1]["line"], 3);
+  EXPECT_NE(records[1]["error"].get<std::string>().find("line 3: not valid JSON"), std::string::npos);
+  EXPECT_EQ(records[2]["status"], "ok");
+  EXPECT_EQ(records[3]["status"], "invalid_input");
+  EXPECT_NE(records[3]["error"].get<std::string>().find("line 5: torque_raduis: unknown field"), std::string::npos)
+      << records[3]["error"];
+  const json summary = json::parse(s.out).at("summary");
+  EXPECT_EQ(summary.at("by_status").at("invalid_input"), 2);
+  EXPECT_EQ(summary.at("result"), "completed with failures");
+
+  // A file cut in the middle of its last line.
+  const std::string cut = Temp("cut.jsonl");
+  WriteLines(cut, {json({{"grasp", fig1}}).dump(), R"({"id": "t", "contacts": [{"posi)"}, false);
+  const CliResult t = RunCli("rank " + Quote(cut));
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("cut.jsonl: line 2: not valid JSON"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("truncated"), std::string::npos) << t.err;
+}
+
+/// 12 contact-set candidates (the bundled grasps with varied friction) as JSON Lines.
+std::string WriteTwelve() {
+  std::vector<std::string> lines;
+  for (int i = 0; i < 12; ++i) {
+    json g = ReadJson(Data("grasps/" + kGrasps[static_cast<std::size_t>(i) % kGrasps.size()] + ".json"));
+    for (auto& c : g["contacts"]) {
+      if (c.contains("friction")) c["friction"] = c["friction"].get<double>() * (1.0 + 0.05 * i);
+    }
+    lines.push_back(json({{"id", "c" + std::to_string(i)}, {"grasp", g}}).dump());
+  }
+  const std::string path = Temp("twelve.jsonl");
+  WriteLines(path, lines);
+  return path;
+}
+
+TEST(RankCliStream, ShardsPartitionTheCandidatesAndResumeContinuesACutStream) {
+  const std::string in = WriteTwelve();
+  const std::string full = Temp("full");
+  ASSERT_EQ(RunCli("rank " + Quote(in) + " --measures Q_S,Q_F --stream " + Quote(full)).exit_code, 0);
+  const std::vector<json> all = StreamRecords(full + ".jsonl");
+  ASSERT_EQ(all.size(), 12u);
+  std::map<std::size_t, json> merged;
+  for (int k = 0; k < 3; ++k) {
+    const std::string sp = Temp("shard" + std::to_string(k));
+    const CliResult r = RunCli("rank " + Quote(in) + " --measures Q_S,Q_F --shard " + std::to_string(k) + "/3 --stream " +
+                               Quote(sp));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const auto& rec : StreamRecords(sp + ".jsonl")) {
+      EXPECT_EQ(rec["index"].get<std::size_t>() % 3, static_cast<std::size_t>(k));
+      EXPECT_TRUE(merged.emplace(rec["index"].get<std::size_t>(), Untimed(rec)).second);
+    }
+  }
+  ASSERT_EQ(merged.size(), 12u);
+  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(merged[i], Untimed(all[i])) << i;
+
+  // An interrupted run: header, 5 records and half of the 6th line. --resume scores the other 7 only.
+  const std::string cut = Temp("cut_stream");
+  {
+    std::istringstream text(ReadText(full + ".jsonl"));
+    std::vector<std::string> lines;
+    std::string l;
+    while (std::getline(text, l)) lines.push_back(l);
+    std::ofstream out(cut + ".jsonl", std::ios::binary);
+    for (int i = 0; i < 6; ++i) out << lines[static_cast<std::size_t>(i)] << "\n";
+    out << lines[6].substr(0, lines[6].size() / 2);
+  }
+  const CliResult r = RunCli("rank " + Quote(in) + " --measures Q_S,Q_F --resume --stream " + Quote(cut));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out).at("summary");
+  EXPECT_EQ(summary.at("already_scored"), 5);
+  EXPECT_EQ(summary.at("scored"), 7);
+  const std::vector<json> resumed = StreamRecords(cut + ".jsonl");
+  ASSERT_EQ(resumed.size(), 12u);
+  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(Untimed(resumed[i]), Untimed(all[i])) << i;
+  std::istringstream csv(ReadText(cut + ".csv"));
+  std::size_t rows = 0;
+  for (std::string l; std::getline(csv, l);) ++rows;
+  EXPECT_EQ(rows, 13u);  // header + 12, regenerated from the kept records
+  // Resuming with other options is refused.
+  const CliResult bad = RunCli("rank " + Quote(in) + " --measures Q_F --resume --stream " + Quote(cut));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("cannot resume: it was scored with measures"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -4,7 +4,13 @@ graspq_add_test(experiments_tests
   SOURCES
     actuation_benchmark_test.cc
     csv_test.cc
+    external_sort_test.cc
     hand_candidates_test.cc
+    line_reader_test.cc
     link_contacts_test.cc
+    ordered_stream_test.cc
     paper_study_test.cc
+    progress_test.cc
+    shard_test.cc
+    top_k_test.cc
   LIBS graspq::experiments nlohmann_json::nlohmann_json)
