@@ -348,14 +348,11 @@ TEST(RankCliStream, MalformedLinesNameTheLineAndStopBeforeAnyWork) {
   EXPECT_NE(t.err.find("truncated"), std::string::npos) << t.err;
 }
 
-/// 12 contact-set candidates (the bundled grasps with varied friction) as JSON Lines.
+/// 12 contact-set candidates (the bundled grasps three times over, with their own ids) as JSON Lines.
 std::string WriteTwelve() {
   std::vector<std::string> lines;
   for (int i = 0; i < 12; ++i) {
-    json g = ReadJson(Data("grasps/" + kGrasps[static_cast<std::size_t>(i) % kGrasps.size()] + ".json"));
-    for (auto& c : g["contacts"]) {
-      if (c.contains("friction")) c["friction"] = c["friction"].get<double>() * (1.0 + 0.05 * i);
-    }
+    const json g = ReadJson(Data("grasps/" + kGrasps[static_cast<std::size_t>(i) % kGrasps.size()] + ".json"));
     lines.push_back(json({{"id", "c" + std::to_string(i)}, {"grasp", g}}).dump());
   }
   const std::string path = Temp("twelve.jsonl");
@@ -410,6 +407,38 @@ TEST(RankCliStream, ShardsPartitionTheCandidatesAndResumeContinuesACutStream) {
   const CliResult bad = RunCli("rank " + Quote(in) + " --measures Q_F --resume --stream " + Quote(cut));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("cannot resume: it was scored with measures"), std::string::npos) << bad.err;
+}
+
+TEST(RankCliStream, ANumericalFailureIsRecordedWithAReproducerAndTheRunGoesOn) {
+  // two_finger_realizable with μ = 0.91 makes qhull fail (QH6271 topology error, "wide merge") while
+  // building the inner polytope of Q_F: a real numerical failure of the library found by this work (if the
+  // library learns to handle it, replace this candidate by another that throws).
+  json bad = ReadJson(Data("grasps/two_finger_realizable.json"));
+  for (auto& c : bad["contacts"]) c["friction"] = 0.91;
+  const std::string path = Temp("numerical.jsonl");
+  WriteLines(path, {json({{"id", "before"}, {"grasp", ReadJson(Data("grasps/fig1_three_contacts.json"))}}).dump(),
+                    json({{"id", "qhull"}, {"grasp", bad}}).dump(),
+                    json({{"id", "after"}, {"grasp", ReadJson(Data("grasps/soft_face_centres.json"))}}).dump()});
+  const std::string p = Temp("numerical_out");
+  const CliResult r = RunCli("rank " + Quote(path) + " --measures Q_S,Q_F --threads 2 --stream " + Quote(p));
+  ASSERT_EQ(r.exit_code, 3) << r.err;  // completed with failures
+  EXPECT_NE(r.err.find("completed with failures"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reproduce: graspq score"), std::string::npos) << r.err;
+  const std::vector<json> records = StreamRecords(p + ".jsonl");
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0]["status"], "ok");
+  EXPECT_EQ(records[2]["status"], "ok");
+  const json& f = records[1];
+  EXPECT_EQ(f["status"], "numerical_failure");
+  EXPECT_NE(f["error"].get<std::string>().find("qhull"), std::string::npos) << f["error"];
+  EXPECT_EQ(f["reproducer"], p + ".failures/candidate_1.grasp.json");
+  const json summary = json::parse(r.out).at("summary");
+  EXPECT_EQ(summary.at("by_status").at("numerical_failure"), 1);
+  EXPECT_EQ(summary.at("failures_listed").at(0).at("reproducer"), f["reproducer"]);
+  // The reproducer fails the same way in `graspq score`.
+  const CliResult s = RunCli(f["reproduce"].get<std::string>().substr(7));
+  EXPECT_EQ(s.exit_code, 1);
+  EXPECT_NE(s.err.find("qhull failed"), std::string::npos) << s.err;
 }
 
 }  // namespace

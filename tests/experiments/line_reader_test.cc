@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "graspq/common/error.h"
+
 #include <fstream>
 
 #include "scratch_dir.h"

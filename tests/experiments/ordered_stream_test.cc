@@ -81,14 +81,15 @@ TEST(OrderedStream, AnExceptionFromEmitStopsTheWorkers) {
   int i = 0;
   OrderedStreamOptions o;
   o.threads = 3;
-  EXPECT_THROW(StreamInOrder<int, int>(
-                   [&]() -> std::optional<int> { return i < 1000 ? std::optional<int>(i++) : std::nullopt; },
-                   [](int& x) { return x; },
-                   [&](int&& y) {
-                     if (y == 10) throw std::logic_error("emit");
-                   },
-                   o),
-               std::logic_error);
+  auto run = [&]() {
+    StreamInOrder<int, int>([&]() -> std::optional<int> { return i < 1000 ? std::optional<int>(i++) : std::nullopt; },
+                            [](int& x) { return x; },
+                            [&](int&& y) {
+                              if (y == 10) throw std::logic_error("emit");
+                            },
+                            o);
+  };
+  EXPECT_THROW(run(), std::logic_error);
   EXPECT_LT(i, 1000);  // stopped early
 }
 
@@ -100,9 +101,11 @@ TEST(OrderedStream, EmptyInputAndBadOptions) {
                           [&](int&&) { ++calls; }, o);
   EXPECT_EQ(calls, 0);
   o.threads = 0;
-  EXPECT_THROW(StreamInOrder<int, int>([]() -> std::optional<int> { return std::nullopt; }, [](int& x) { return x; },
-                                       [](int&&) {}, o),
-               InputError);
+  auto bad = [&]() {
+    StreamInOrder<int, int>([]() -> std::optional<int> { return std::nullopt; }, [](int& x) { return x; },
+                            [](int&&) {}, o);
+  };
+  EXPECT_THROW(bad(), InputError);
 }
 
 }  // namespace

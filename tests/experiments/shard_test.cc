@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "graspq/common/error.h"
+
 namespace graspq::experiments {
 namespace {
 
