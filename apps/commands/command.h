@@ -4,7 +4,8 @@
 /// (apps/commands/<name>.cc) with one Register function; main.cc calls them all.
 ///
 /// Exit codes: 0 success, 2 bad usage or bad input (graspq::InputError, CLI11 parse errors),
-/// 1 internal failure. Data goes to stdout (JSON by default, `--format table` for people);
+/// 1 internal failure, 3 completed with failures (`graspq rank`: some candidates failed and are recorded
+/// as such; every other result is in the outputs). Data goes to stdout (JSON by default, `--format table` for people);
 /// errors go to stderr. A command builds its whole output before printing it, so a failure
 /// never leaves half a document on stdout or in an --out file.
 
