@@ -42,6 +42,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF REQUIRED)                    # TinyGLTF::TinyGLTF (Debian libtinygltf-dev; scene/ only)
 
 # OMPL 1.5.2 ships no imported target: wrap it once here.
 if(NOT TARGET graspq_ompl)
@@ -57,10 +58,11 @@ add_subdirectory(kinematics)
 add_subdirectory(objects)
 add_subdirectory(planner)
 add_subdirectory(experiments)
+add_subdirectory(scene)
 
 add_library(graspq INTERFACE)
 add_library(graspq::graspq ALIAS graspq)
-target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments)
+target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq_scene)
 set_target_properties(graspq PROPERTIES EXPORT_NAME graspq)
 
 add_subdirectory(apps)
@@ -75,7 +77,7 @@ endif()
 
 # ---- Install and package config: find_package(graspq) gives graspq::quality ... ----
 include(CMakePackageConfigHelpers)
-install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq graspq_ompl
+install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq_scene graspq graspq_ompl
         EXPORT graspqTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
