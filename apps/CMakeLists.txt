@@ -5,6 +5,7 @@ add_library(graspq_app STATIC
   io/grasp_json.cc
   io/robustness_json.cc
   io/plots.cc
+  io/result_scene.cc
   commands/format.cc
   commands/score.cc
   commands/object.cc
@@ -13,10 +14,11 @@ add_library(graspq_app STATIC
   commands/compare_actuation.cc
   commands/rank.cc
   commands/plan.cc
+  commands/view.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)
-target_link_libraries(graspq_app PUBLIC graspq::graspq graspq::experiments nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+target_link_libraries(graspq_app PUBLIC graspq::graspq graspq::experiments graspq::scene nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 graspq_warnings(graspq_app)
 
 add_executable(graspq_cli main.cc)

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   graspq::app::RegisterRankCommand(app, &selected);
   graspq::app::RegisterCompareActuationCommand(app, &selected);
   graspq::app::RegisterPlanCommand(app, &selected);
+  graspq::app::RegisterViewCommand(app, &selected);
   // @register-more
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -35,6 +35,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected);
 void RegisterRankCommand(CLI::App& app, CommandAction* selected);
 void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected);
 void RegisterStudyCommand(CLI::App& app, CommandAction* selected);
+void RegisterViewCommand(CLI::App& app, CommandAction* selected);
 
 /// Output formats shared by the subcommands.
 enum class OutputFormat { kJson, kTable };

@@ -19,6 +19,7 @@
 #include "graspq/planner/planner.h"
 #include "io/grasp_json.h"
 #include "io/output.h"
+#include "io/result_scene.h"
 
 namespace graspq::app {
 namespace {
@@ -35,6 +36,7 @@ struct PlanArgs {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string out;
+  std::string scene;  // --scene FILE.glb|FILE.html
   OutputFormat format = OutputFormat::kJson;
   double friction = 0.5;
   double table_height = 0.0;
@@ -391,6 +393,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--seed", a->seed, "Seed (same seed, same output, whatever --threads)");
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", a->out, "Write the JSON result to this file (atomically) as well");
+  cmd->add_option("--scene", a->scene, "Also write the grasps as a glTF scene (FILE.glb) or viewer page (FILE.html)");
   cmd->add_option("--friction", a->friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
   cmd->add_option("--table-height", a->table_height, "The object rests on a table top at this height [m]");
   cmd->add_flag("--no-table", a->no_table, "No table: the object floats at the origin");
@@ -405,6 +408,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       kinematics::LoadOptions hand_options;
       hand_options.sidecar_path = a->sidecar;
       GRASPQ_THROW_UNLESS(FileExists(a->hand), "--hand: no such file '", a->hand, "'");
+      if (!a->scene.empty()) CheckSceneFileName(a->scene, "--scene");
       const kinematics::HandModel hand = kinematics::LoadHand(a->hand, hand_options);
       const objects::ObjectModel object = LoadPlanObject(a->object, a->object_scale);
       planner::PlanningScene scene;
@@ -448,6 +452,12 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       const nlohmann::json doc = PlanResultToJson(input);
       const std::string json_text = doc.dump(2) + "\n";
       if (!a->out.empty()) WriteFileAtomically(a->out, json_text);
+      if (!a->scene.empty() && !doc["grasps"].empty()) {
+        WriteSceneFile(a->scene, PlanSceneInput(doc, hand, object, SelectGrasps("all", static_cast<int>(doc["grasps"].size()), "plan"), false, "plan"),
+                       "graspq plan: " + hand.name + " on " + a->object, a->out.empty() ? "graspq plan" : a->out);
+      } else if (!a->scene.empty()) {
+        *ctx.err << "graspq plan: warning: no grasp found, --scene " << a->scene << " not written\n";
+      }
       if (a->format == OutputFormat::kTable) {
         *ctx.out << PlanResultTable(doc);
       } else {

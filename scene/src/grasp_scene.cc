@@ -191,6 +191,7 @@ class Builder {
     v.name = g.name;
     v.extras = g.extras;
     v.extras["grasp_index"] = index;
+    v.extras["label"] = g.name;  // glTF loaders may rewrite scene names (three.js: spaces to '_')
     const std::string where = "grasp " + std::to_string(index);
     if (object_mesh_ >= 0) {
       Node n{in_.object_label.empty() ? "object" : in_.object_label, in_.X_WO, object_mesh_, {}, {}};

@@ -48,3 +48,10 @@ graspq_add_test(score_robustness_tests
     score_robustness_test.cc
   LIBS graspq_app)
 add_dependencies(score_robustness_tests graspq_cli)
+
+# `graspq view` and `plan --scene` (scene issue): glTF scenes checked by tests/scene/glb_check.h.
+graspq_add_test(view_cli_tests
+  SOURCES
+    view_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(view_cli_tests graspq_cli)

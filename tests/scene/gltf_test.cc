@@ -4,9 +4,14 @@
 
 #include <tiny_gltf.h>
 
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "glb_check.h"
+#include "scratch_dir.h"
 #include "graspq/common/error.h"
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/objects/primitives.h"
@@ -157,6 +162,28 @@ TEST(Gltf, TinygltfReadsItBackWithoutWarnings) {
       << err;
   EXPECT_EQ(warn, "");
   EXPECT_EQ(model.scenes.size(), 2u);
+}
+
+TEST(Gltf, KhronosValidatorReportsNoErrorAndNoWarning) {
+#ifndef GRASPQ_GLTF_VALIDATE
+  GTEST_SKIP() << "viewer/node_modules/gltf-validator not installed";
+#else
+  const Fixture f;
+  const std::string path = test_support::ScratchDir() + "validator.glb", report = test_support::ScratchDir() + "validator.txt";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << WriteGlb(BuildGraspScene(TwoGrasps(f)));
+  }
+  const std::string cmd = std::string("'") + GRASPQ_NODE + "' '" + GRASPQ_GLTF_VALIDATE + "' '" + path + "' >'" + report + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(report);
+  std::stringstream text;
+  text << in.rdbuf();
+  ASSERT_EQ(status, 0) << text.str();
+  const json r = json::parse(text.str());
+  EXPECT_EQ(r["errors"], 0) << text.str();
+  EXPECT_EQ(r["warnings"], 0) << text.str();
+#endif
 }
 
 TEST(Gltf, ContactOnlySceneNeedsNoHandOrObject) {
