@@ -77,3 +77,10 @@ if(NOT GRASPQ_SANITIZE)
     LIBS graspq_app)
   add_dependencies(rank_scale_cli_tests graspq_cli)
 endif()
+
+# `graspq view` and `plan --scene` (scene issue): glTF scenes checked by tests/scene/glb_check.h.
+graspq_add_test(view_cli_tests
+  SOURCES
+    view_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(view_cli_tests graspq_cli)
