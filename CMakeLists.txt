@@ -5,6 +5,7 @@ project(graspq VERSION 0.1.0 LANGUAGES CXX
 option(GRASPQ_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASPQ_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GRASPQ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(GRASPQ_BUILD_PYTHON "Build the graspq Python package (pybind11; never in the sanitizer build)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -64,6 +65,10 @@ target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_o
 set_target_properties(graspq PROPERTIES EXPORT_NAME graspq)
 
 add_subdirectory(apps)
+# The Python interpreter is not built with ASan: no Python module (nor its tests) in the sanitizer build.
+if(GRASPQ_BUILD_PYTHON AND NOT GRASPQ_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(GRASPQ_BUILD_TESTS)
   enable_testing()

@@ -1,9 +1,20 @@
 # The graspq command-line tool. graspq_app holds the commands and file formats (JSON I/O) so that
 # tests can call them directly; main.cc only dispatches.
-add_library(graspq_app STATIC
+#
+# graspq_app_io: the grasp file formats (grasp JSON, robustness fields, atomic output) on top of
+# graspq::quality alone, so that the Python package (python/) can read and write the CLI's formats
+# without depending on the planner and the experiments.
+add_library(graspq_app_io STATIC
   io/output.cc
   io/grasp_json.cc
   io/robustness_json.cc
+)
+target_include_directories(graspq_app_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(graspq_app_io PUBLIC cxx_std_17)
+target_link_libraries(graspq_app_io PUBLIC graspq::quality nlohmann_json::nlohmann_json CLI11::CLI11)
+graspq_warnings(graspq_app_io)
+
+add_library(graspq_app STATIC
   io/plots.cc
   commands/format.cc
   commands/score.cc
@@ -16,7 +27,7 @@ add_library(graspq_app STATIC
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)
-target_link_libraries(graspq_app PUBLIC graspq::graspq graspq::experiments nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+target_link_libraries(graspq_app PUBLIC graspq_app_io graspq::graspq graspq::experiments nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 graspq_warnings(graspq_app)
 
 add_executable(graspq_cli main.cc)

@@ -20,6 +20,7 @@ PACKAGES=(
   libcgal-demo
   assimp-testmodels
   gnuplot-nox
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()

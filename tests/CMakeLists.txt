@@ -28,3 +28,7 @@ add_subdirectory(planner)
 add_subdirectory(experiments)
 add_subdirectory(apps)
 add_subdirectory(cmake_export)
+# Python package tests: only when the module is built (not in the sanitizer build).
+if(TARGET graspq_python)
+  add_subdirectory(python)
+endif()
