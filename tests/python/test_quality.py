@@ -55,14 +55,22 @@ def test_epsilon_from_arrays_equals_cli(name, data_dir, score_cli):
     path = data_dir / "grasps" / name
     ref = score_cli(path)
     g = graspq.Grasp.load(str(path))
-    doc = g.to_dict()  # SI units
+    raw = json.loads(path.read_text())
+    if raw.get("length_unit", "m") == "m":
+        doc = g.to_dict()  # SI units
+    else:  # to_dict refuses to mix SI with the robustness fields in mm: take the values from g
+        assert "reference_point" not in raw and "torque_radius" not in raw
+        doc = {k: raw[k] for k in ("cone", "force_bound", "actuation") if k in raw}
+        doc["contacts"] = [{"position": p, "normal": n, "friction": mu, "max_force": f}
+                           for p, n, mu, f in zip(g.positions, g.normals, g.friction, g.max_force)]
     contacts = doc["contacts"]
     kw = dict(
         friction=np.array([c["friction"] for c in contacts]),
         max_force=np.array([c["max_force"] for c in contacts]),
         torsional_friction=np.array([c.get("torsional_friction", 0.0) for c in contacts]),
         soft_finger=any(c.get("model") == "soft_finger" for c in contacts),
-        force_bound=doc["force_bound"], cone=doc["cone"]["model"], edges=doc["cone"].get("edges", 8),
+        force_bound=doc.get("force_bound", "normal"), cone=doc.get("cone", {}).get("model", "linear"),
+        edges=doc.get("cone", {}).get("edges", 8),
         reference_point=doc.get("reference_point"), torque_radius=doc.get("torque_radius"),
         actuation=doc.get("actuation"),
     )
