@@ -24,6 +24,8 @@ PACKAGES=(
   gnuplot-nox
   libtinygltf-dev
   chromium libpng-dev
+
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()
