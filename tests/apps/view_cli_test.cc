@@ -116,7 +116,7 @@ TEST(ViewCli, RankResultOfHandConfigurations) {
                                               {"object", "box:0.06x0.04x0.08"}, {"table_height", 0.0}}},
                                 {"candidates", c}})
                               .dump();
-  const CliResult rank = RunCli("rank " + Quote(cands) + " --measures Q_U --out-json " + Quote(ranked));
+  const CliResult rank = RunCli("rank " + Quote(cands) + " --measures Q_U --sort-by Q_U --out-json " + Quote(ranked));
   ASSERT_EQ(rank.exit_code, 0) << rank.err;
   const std::string out = Temp("rank.glb");
   const CliResult r = RunCli("view " + Quote(ranked) + " --out " + Quote(out) + " --grasp all");
@@ -139,7 +139,7 @@ TEST(ViewCli, BadInputIsExitTwoWithNothingWritten) {
   const std::vector<Case> cases = {
       {Quote(other) + " --out " + Quote(out), "not a graspq plan result"},
       {Quote(PlanFile()) + " --out " + Quote(out) + " --grasp 99", "--grasp 99: out of range"},
-      {Quote(PlanFile()) + " --out " + Quote(out) + " --grasp=-1", "valid: 0.."},
+      {Quote(PlanFile()) + " --out " + Quote(out) + " --grasp=-1", "(valid: 0"},
       {Quote(PlanFile()) + " --out " + Quote(out) + " --grasp first", "not an index or 'all'"},
       {Quote(PlanFile()) + " --out " + Quote(Temp("bad.png")), "must end in .glb"},
       {Quote(Temp("missing.json")) + " --out " + Quote(out), "missing.json"},

@@ -67,9 +67,10 @@ function main() {
   const viewport = document.getElementById('graspq-viewport');
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
-  renderer.setSize(viewport.clientWidth || window.innerWidth, viewport.clientHeight || window.innerHeight);
+  const size = () => [viewport.clientWidth || window.innerWidth, viewport.clientHeight || window.innerHeight];
+  renderer.setSize(...size());
   viewport.appendChild(renderer.domElement);
-  const camera = new THREE.PerspectiveCamera(35, (window.innerWidth || 1) / (window.innerHeight || 1), 0.001, 100);
+  const camera = new THREE.PerspectiveCamera(35, size()[0] / Math.max(size()[1], 1), 0.001, 100);
   const controls = new OrbitControls(camera, renderer.domElement);  // orbit: left, pan: right, zoom: wheel
   const world = new THREE.Scene();
   world.background = new THREE.Color(0xffffff);
@@ -82,9 +83,10 @@ function main() {
   };
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => {
-    camera.aspect = window.innerWidth / window.innerHeight;
+    const [w, h] = size();
+    camera.aspect = w / Math.max(h, 1);
     camera.updateProjectionMatrix();
-    renderer.setSize(window.innerWidth, window.innerHeight);
+    renderer.setSize(w, h);
     render();
   });
 
@@ -121,7 +123,7 @@ function main() {
       const centre = box.getCenter(new THREE.Vector3());
       const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 1e-3);
       const dist = radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));
-      camera.position.copy(centre).add(new THREE.Vector3(0.9, 0.55, 1.0).normalize().multiplyScalar(dist * 0.9));
+      camera.position.copy(centre).add(new THREE.Vector3(0.9, 0.55, 1.0).normalize().multiplyScalar(dist * 1.05));
       camera.near = dist / 100;
       camera.far = dist * 10;
       camera.updateProjectionMatrix();
