@@ -41,7 +41,8 @@ std::string TriangleDae(const std::string& unit_meter, const std::string& up_axi
 void ExpectPoints(const PolygonSoup& soup, const std::vector<Eigen::Vector3d>& expected) {
   ASSERT_EQ(soup.points.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_LT((soup.points[i] - expected[i]).norm(), 1e-9) << i << ": " << soup.points[i].transpose();
+    // Assimp stores coordinates as float32: 1e-7 m at these magnitudes.
+    EXPECT_LT((soup.points[i] - expected[i]).norm(), 1e-7) << i << ": " << soup.points[i].transpose();
   }
 }
 
@@ -67,7 +68,7 @@ TEST(ReadDae, ThirdPartyCubeInCentimetres) {
   const PolygonSoup cube = ReadPolygonSoup(AssimpModel("Collada/cube_triangulate.dae"));
   EXPECT_EQ(cube.polygons.size(), 12u);
   for (const auto& p : cube.points) {
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(p[k]), 0.5, 1e-9) << p.transpose();
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(p[k]), 0.5, 1e-7) << p.transpose();
   }
 }
 

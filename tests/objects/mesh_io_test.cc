@@ -139,7 +139,7 @@ TEST(ReadPolygonSoup, OffFaceIndexOutOfRange) {
 }
 
 TEST(WriteMesh, UnknownExtensionAndUnwritablePath) {
-  ExpectInputError([] { WriteMesh(TempPath("x.dae"), BoxMesh({1, 1, 1})); }, {"unknown extension"});
+  ExpectInputError([] { WriteMesh(TempPath("x.dae"), BoxMesh({1, 1, 1})); }, {"x.dae", "COLLADA is read only"});
   ExpectInputError([] { WriteMesh("/nonexistent/dir/x.obj", BoxMesh({1, 1, 1})); }, {"/nonexistent/dir/x.obj"});
 }
 
