@@ -7,6 +7,10 @@
 // BM_Explicit/nc/m/space: the explicit method (all Minkowski points + qhull), where it fits, one
 //   iteration. Counters: points, Q, speedup = time(explicit)/time(support queries) on the same
 //   grasp (the target: ≥ 1000 for F at nc = 6, m = 8), agree = |Q_explicit − Q_support|.
+// BM_Statics/nc/space (issue 22): force_limits statics vs paper on the same contacts and hand
+//   (fingers of 3 joints and 2 contacts, one adaptive tendon per finger, m = 8). Counters: Q_statics,
+//   Q_paper, queries, lp_per_query, cost_ratio = time(build + Q, statics)/time(build + Q, paper)
+//   (target ≤ 10 for U at nc = 12).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -18,6 +22,8 @@
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/explicit_epsilon.h"
 #include "graspq/quality/grasp_matrix.h"
+#include "graspq/quality/realizable_forces.h"
+#include "graspq/quality/statics_force_set.h"
 #include "graspq/quality/wrench_space.h"
 
 namespace graspq::quality {
@@ -133,6 +139,87 @@ void ExplicitArgs(benchmark::internal::Benchmark* b) {
   }
 }
 
+// The bench grasp with a hand: finger j/2 owns joints 3·(j/2) … +2; seeded Jacobians; limits
+// 1 N·m; one adaptive tendon per finger (ratios 1, 0.7, 0.5; effort 5 N·m); links capped at 20 N.
+struct StaticsBench {
+  Grasp statics;
+  Grasp paper;
+};
+
+StaticsBench MakeStaticsBench(int nc) {
+  StaticsBench b;
+  const Grasp base = BenchGrasp(nc, 8);
+  const int nf = std::max(1, (nc + 1) / 2);
+  const int nq = 3 * nf;
+  std::mt19937 rng(77 + nc);
+  std::normal_distribution<double> g;
+  HandStatics s;
+  s.joint_torque_limits = Eigen::VectorXd::Ones(nq);
+  s.transmission = Eigen::MatrixXd::Zero(nq, nf);
+  for (int f = 0; f < nf; ++f) {
+    for (int q = 0; q < 3; ++q) s.transmission(3 * f + q, f) = 1.0 / (1.0 + 0.4 * q);
+  }
+  s.effort_upper = Eigen::VectorXd::Constant(nf, 5.0);
+  s.effort_lower = -s.effort_upper;
+  s.contact_caps = Eigen::VectorXd::Constant(nc, 20.0);
+  std::vector<Contact> contacts = base.contacts;
+  for (int j = 0; j < nc; ++j) {
+    const int f = std::min(j / 2, nf - 1);
+    contacts[j].finger = "f" + std::to_string(f);
+    contacts[j].link = "l" + std::to_string(j);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, nq);
+    for (int q = 0; q < 3; ++q) J.col(3 * f + q) = 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    s.jacobians.push_back(J);
+  }
+  b.statics = base;
+  b.statics.contacts = contacts;
+  b.statics.actuation.reset();
+  b.statics.force_limits = ForceLimitModel::kStatics;
+  b.statics.statics = s;
+  b.paper = base;
+  b.paper.contacts = contacts;
+  b.paper.force_limits = ForceLimitModel::kPaper;
+  ApplyRealizableForces(ComputeRealizableForces(contacts, s.jacobians, s.joint_torque_limits),
+                        &b.paper.contacts);
+  return b;
+}
+
+double TimeBuildAndEpsilon(const Grasp& grasp, WrenchSpace space, int reps) {
+  std::vector<double> t;
+  for (int k = 0; k < reps; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(ComputeEpsilon(grasp, space));
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::nth_element(t.begin(), t.begin() + reps / 2, t.end());
+  return t[reps / 2];
+}
+
+void BM_Statics(benchmark::State& state) {
+  const int nc = static_cast<int>(state.range(0));
+  const WrenchSpace space = Space(state.range(1));
+  const StaticsBench b = MakeStaticsBench(nc);
+  EpsilonResult r;
+  long lp = 0;
+  for (auto _ : state) {
+    const WrenchSpaceModel model = BuildWrenchSpace(b.statics, space);
+    r = ComputeEpsilon(model);
+    lp = model.statics->lp_solves.load();
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["Q_statics"] = r.value;
+  state.counters["Q_paper"] = ComputeEpsilon(b.paper, space).value;
+  state.counters["queries"] = r.support_queries;
+  state.counters["lp_per_query"] = r.support_queries > 0 ? double(lp) / r.support_queries : 0.0;
+  state.counters["cost_ratio"] =
+      TimeBuildAndEpsilon(b.statics, space, 5) / TimeBuildAndEpsilon(b.paper, space, 5);
+  state.SetLabel(std::string(MeasureName(space)) + " statics vs paper, m=8");
+}
+
+BENCHMARK(BM_Statics)
+    ->ArgsProduct({{6, 12, 20}, {1, 2}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Epsilon)->Apply(EpsilonArgs)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Explicit)->Apply(ExplicitArgs)->Iterations(1)->Unit(benchmark::kMillisecond);
 

@@ -8,6 +8,7 @@ graspq_add_library(planner
     src/planner.cc
     src/preshape.cc
     src/scoring.cc
+    src/hand_statics.cc
     src/parallel.cc
     src/refine.cc
     src/search_space.cc

@@ -191,6 +191,10 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
                    {"seconds", g.approach.seconds},
                    {"path_xyz_wxyz", path}};
   j["actuation_rows"] = g.model.actuator_labels;
+  // Issue 22: the force-limit model of the measures, and where the actuator efforts came from.
+  j["force_limits"] = {{"model", quality::ToString(g.model.grasp.force_limits)},
+                       {"transmission", g.model.statics_transmission},
+                       {"actuator_effort_source", g.model.actuator_effort_source}};
   j["timings_s"] = {{"quality", g.times.quality}};
   // Feed this to `graspq score` (e.g. jq '.grasps[0].grasp' plan.json | graspq score -).
   j["grasp"] = ScoreableGraspJson(g.model, in.options.scoring);
@@ -270,7 +274,11 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
         {"contact_model", ContactModelName(o.scoring.contact_model)},
         {"force_bound", quality::ToString(o.scoring.force_bound)},
         {"cone", {{"model", quality::ToString(o.scoring.cone.model)}, {"edges", o.scoring.cone.edges}}},
-        {"max_force", "realizable normal force from the joint torque limits (per finger)"},
+        {"force_limits", quality::ToString(o.scoring.force_limits)},
+        {"link_force_cap_N", o.scoring.link_force_cap},
+        {"max_force", o.scoring.force_limits == quality::ForceLimitModel::kStatics
+                          ? "statics: the hand's statics set (joint and actuator efforts); per-link caps"
+                          : "realizable normal force from the joint torque limits (per finger)"},
         {"default_max_force_N", o.scoring.default_max_force},
         {"palm_max_force_N", o.scoring.palm_max_force},
         {"normal", "inward (into the object)"}}},

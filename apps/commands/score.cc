@@ -54,12 +54,16 @@ void AddEpsilonMeasures(const ParsedGrasp& parsed, const ScoreArgs& a, json* mea
   if (a.tolerance >= 0.0) options.relative_tolerance = a.tolerance;
   options.max_support_queries = a.max_queries;
   std::vector<quality::WrenchSpace> spaces{quality::WrenchSpace::kS, quality::WrenchSpace::kF};
-  if (parsed.grasp.actuation) spaces.insert(spaces.begin() + 1, quality::WrenchSpace::kU);
+  // GWS_U needs an actuation matrix, or the hand's statics (force_limits statics, issue 22).
+  if (parsed.grasp.actuation || parsed.grasp.statics)
+    spaces.insert(spaces.begin() + 1, quality::WrenchSpace::kU);
   for (quality::WrenchSpace space : spaces) {
     const quality::WrenchSpaceModel model = quality::BuildWrenchSpace(parsed.grasp, space);
     json m = QualityResultToJson(quality::ComputeEpsilon(model, options));
     if (a.with_explicit) {
-      if (model.conventions.cone.model != quality::ConeModel::kLinear) {
+      if (model.statics) {
+        m["explicit"] = {{"skipped", "the explicit method has no point set under force_limits statics"}};
+      } else if (model.conventions.cone.model != quality::ConeModel::kLinear) {
         m["explicit"] = {{"skipped", "the explicit method needs a linear cone"}};
       } else if (quality::ExplicitPointCount(model) >
                  quality::ExplicitEpsilonOptions{}.max_points) {

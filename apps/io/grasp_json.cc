@@ -1,6 +1,8 @@
 #include "io/grasp_json.h"
 
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -202,7 +204,11 @@ const std::vector<std::string>& GraspFieldNames() {
                                                "force_bound",
                                                "actuation",
                                                "hand_jacobian",
-                                               "joint_torque_limits"};
+                                               "joint_torque_limits",
+                                               "force_limits",
+                                               "actuator_transmission",
+                                               "actuator_effort_limits",
+                                               "actuator_structure"};
   return fields;
 }
 
@@ -229,6 +235,10 @@ const char* ToString(MaxForceSource source) {
       return "default";
     case MaxForceSource::kRealizable:
       return "realizable";
+    case MaxForceSource::kStaticsCap:
+      return "statics_cap";
+    case MaxForceSource::kStaticsNone:
+      return "statics_none";
   }
   return "unknown";
 }
@@ -249,6 +259,129 @@ double LengthToMetres(const nlohmann::json& doc, const std::string& source_name)
   if (f <= 0.0) in.Fail("length_unit", "must be \"m\", \"cm\" or \"mm\", got \"", unit, "\"");
   return f;
 }
+
+namespace {
+
+// A vector of limits > 0 where null means +∞ (unlimited).
+Eigen::VectorXd Limits(const Reader& in, const json& j, const std::string& path, double scale) {
+  if (!j.is_array() || j.empty()) in.Fail(path, "expected a non-empty array, got ", Brief(j));
+  Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string p = path + "[" + std::to_string(k) + "]";
+    v[static_cast<Eigen::Index>(k)] =
+        j[k].is_null() ? std::numeric_limits<double>::infinity() : scale * in.Positive(j[k], p);
+  }
+  return v;
+}
+
+// force_limits (given | paper | statics) with hand_jacobian, joint_torque_limits and the actuator
+// fields (docs/formats/grasp.md, "Force limits"). Default: statics when hand_jacobian and
+// joint_torque_limits or actuator_effort_limits are given, else given.
+void ReadForceLimits(const json& doc, const Reader& in, double L,
+                     const std::vector<bool>& has_max_force, ParsedGrasp* out) {
+  quality::Grasp& g = out->grasp;
+  const auto nc = static_cast<Eigen::Index>(g.contacts.size());
+  out->max_force_source.assign(g.contacts.size(), MaxForceSource::kDefault);
+  for (std::size_t i = 0; i < g.contacts.size(); ++i) {
+    if (has_max_force[i]) out->max_force_source[i] = MaxForceSource::kFile;
+  }
+  const bool has_j = doc.contains("hand_jacobian");
+  const bool has_limits = doc.contains("joint_torque_limits");
+  const bool has_efforts = doc.contains("actuator_effort_limits");
+  for (const char* f : {"joint_torque_limits", "actuator_transmission", "actuator_effort_limits",
+                        "actuator_structure"}) {
+    if (doc.contains(f) && !has_j) in.Fail(f, "needs hand_jacobian (3·n_c x n_q)");
+  }
+  std::optional<quality::ForceLimitModel> model;
+  if (doc.contains("force_limits")) {
+    const std::string name = in.String(doc.at("force_limits"), "force_limits");
+    model = quality::ParseForceLimitModel(name);
+    if (!model) in.Fail("force_limits", "expected \"given\", \"paper\" or \"statics\", got \"", name, "\"");
+  }
+  const bool hand_limits = has_j && (has_limits || has_efforts);
+  // Default: paper (today's realizable forces) when the joint limits are given. statics is opt-in
+  // until the Q_ε loop is reliable on LP supports (notes/22.md).
+  if (!model) {
+    model = has_j && has_limits ? quality::ForceLimitModel::kPaper : quality::ForceLimitModel::kGiven;
+  }
+  g.force_limits = *model;
+  if (*model == quality::ForceLimitModel::kStatics && !hand_limits) {
+    in.Fail("force_limits", "\"statics\" needs hand_jacobian with joint_torque_limits and/or "
+            "actuator_effort_limits");
+  }
+  if (*model == quality::ForceLimitModel::kPaper && !(has_j && has_limits)) {
+    in.Fail("force_limits", "\"paper\" needs hand_jacobian and joint_torque_limits");
+  }
+  if (!has_j) return;
+  const Eigen::MatrixXd J = L * in.Matrix(doc.at("hand_jacobian"), "hand_jacobian");
+  const Eigen::Index nq = J.cols();
+  Eigen::VectorXd limits = Eigen::VectorXd::Constant(nq, std::numeric_limits<double>::infinity());
+  if (has_limits) {
+    limits = Limits(in, doc.at("joint_torque_limits"), "joint_torque_limits", L);
+    if (J.rows() != 3 * nc || J.cols() != limits.size()) {
+      in.Fail("hand_jacobian", "expected 3·n_c x n_q = ", 3 * nc, " x ", limits.size(),
+              " (n_q from joint_torque_limits), got ", J.rows(), " x ", J.cols());
+    }
+  } else if (J.rows() != 3 * nc) {
+    in.Fail("hand_jacobian", "expected 3·n_c = ", 3 * nc, " rows, got ", J.rows(), " x ", J.cols());
+  }
+  std::vector<Eigen::MatrixXd> per_contact;
+  for (Eigen::Index i = 0; i < nc; ++i) per_contact.push_back(J.middleRows(3 * i, 3));
+  if (has_limits) {
+    try {
+      out->realizable = quality::ComputeRealizableForces(g.contacts, per_contact, limits);
+    } catch (const InputError& e) {
+      throw InputError(in.source() + ": " + e.what());
+    }
+  }
+  if (*model == quality::ForceLimitModel::kPaper) {
+    for (Eigen::Index i = 0; i < nc; ++i) {
+      if (has_max_force[static_cast<std::size_t>(i)]) continue;
+      const double f = out->realizable->max_normal_force[i];
+      if (!std::isfinite(f)) {
+        in.Fail("contacts[" + std::to_string(i) + "].max_force",
+                "missing, and no joint torque limits the contact's realizable force; give it");
+      }
+      g.contacts[static_cast<std::size_t>(i)].max_force = f;
+      out->max_force_source[static_cast<std::size_t>(i)] = MaxForceSource::kRealizable;
+    }
+    return;
+  }
+  if (*model != quality::ForceLimitModel::kStatics) return;
+  quality::HandStatics s;
+  s.jacobians = per_contact;
+  s.joint_torque_limits = limits;
+  s.contact_caps = Eigen::VectorXd::Constant(nc, std::numeric_limits<double>::infinity());
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (has_max_force[k]) s.contact_caps[i] = g.contacts[k].max_force;
+    out->max_force_source[k] = has_max_force[k] ? MaxForceSource::kStaticsCap : MaxForceSource::kStaticsNone;
+  }
+  auto shaped = [&](const char* field, Eigen::Index rows) {
+    const Eigen::MatrixXd M = in.Matrix(doc.at(field), field);
+    if (M.rows() != rows) {
+      in.Fail(field, "expected n_q = ", rows, " rows (columns of hand_jacobian), got ", M.rows(),
+              " x ", M.cols());
+    }
+    return M;
+  };
+  if (doc.contains("actuator_transmission")) s.transmission = shaped("actuator_transmission", nq);
+  if (doc.contains("actuator_structure")) s.structure = shaped("actuator_structure", nq);
+  const Eigen::Index ne = s.transmission.cols();
+  Eigen::VectorXd efforts = Eigen::VectorXd::Constant(ne, std::numeric_limits<double>::infinity());
+  if (has_efforts) {
+    efforts = Limits(in, doc.at("actuator_effort_limits"), "actuator_effort_limits", 1.0);
+    if (efforts.size() != ne) {
+      in.Fail("actuator_effort_limits", "expected ", ne,
+              " entries (one per column of actuator_transmission), got ", efforts.size());
+    }
+  }
+  s.effort_lower = -efforts;
+  s.effort_upper = efforts;
+  g.statics = std::move(s);
+}
+
+}  // namespace
 
 ParsedGrasp ParseGraspDocument(const nlohmann::json& doc, const std::string& source_name,
                                const GraspParseOptions& options) {
@@ -345,47 +478,8 @@ ParsedGrasp ParseGraspDocument(const nlohmann::json& doc, const std::string& sou
     g.actuation = A;
   }
 
-  // Realizable forces (Sec. III-C) from the hand Jacobian and the joint torque limits.
-  out.max_force_source.assign(g.contacts.size(), MaxForceSource::kDefault);
-  for (std::size_t i = 0; i < g.contacts.size(); ++i) {
-    if (has_max_force[i]) out.max_force_source[i] = MaxForceSource::kFile;
-  }
-  if (doc.contains("joint_torque_limits")) {
-    if (!doc.contains("hand_jacobian")) {
-      in.Fail("joint_torque_limits", "needs hand_jacobian (3·n_c x n_q) to give realizable forces");
-    }
-    const json& lim = doc.at("joint_torque_limits");
-    if (!lim.is_array() || lim.empty())
-      in.Fail("joint_torque_limits", "expected a non-empty array, got ", Brief(lim));
-    Eigen::VectorXd limits(static_cast<Eigen::Index>(lim.size()));
-    for (std::size_t k = 0; k < lim.size(); ++k) {
-      limits[static_cast<Eigen::Index>(k)] =
-          L * in.Positive(lim[k], "joint_torque_limits[" + std::to_string(k) + "]");
-    }
-    const Eigen::MatrixXd J = L * in.Matrix(doc.at("hand_jacobian"), "hand_jacobian");
-    if (J.rows() != 3 * nc || J.cols() != limits.size()) {
-      in.Fail("hand_jacobian", "expected 3·n_c x n_q = ", 3 * nc, " x ", limits.size(),
-              " (n_q from joint_torque_limits), got ", J.rows(), " x ", J.cols());
-    }
-    std::vector<Eigen::MatrixXd> per_contact;
-    for (Eigen::Index i = 0; i < nc; ++i) per_contact.push_back(J.middleRows(3 * i, 3));
-    try {
-      out.realizable = quality::ComputeRealizableForces(g.contacts, per_contact, limits);
-    } catch (const InputError& e) {
-      throw InputError(source_name + ": " + e.what());
-    }
-    for (Eigen::Index i = 0; i < nc; ++i) {
-      if (has_max_force[static_cast<std::size_t>(i)]) continue;
-      const double f = out.realizable->max_normal_force[i];
-      if (!std::isfinite(f)) {
-        in.Fail("contacts[" + std::to_string(i) + "].max_force",
-                "missing, and no joint torque limits the contact's realizable force; give it");
-      }
-      g.contacts[static_cast<std::size_t>(i)].max_force = f;
-      out.max_force_source[static_cast<std::size_t>(i)] = MaxForceSource::kRealizable;
-    }
-  }
-
+  // Force limits: given / paper (Sec. III-C, realizable forces) / statics.
+  ReadForceLimits(doc, in, L, has_max_force, &out);
   try {
     g.Validate();
     quality::ResolveConventions(g);  // e.g. a zero default torque radius
@@ -430,13 +524,38 @@ nlohmann::json GraspToJson(const quality::Grasp& grasp) {
                     : json{{"model", "exact"}};
   doc["force_bound"] = quality::ToString(grasp.force_bound);
   if (grasp.actuation) doc["actuation"] = MatrixJson(*grasp.actuation);
+  if (grasp.statics) {
+    doc["force_limits"] = "statics";  // the hand's statics, so that the file re-scores identically
+    const quality::HandStatics& s = *grasp.statics;
+    auto limits = [](const Eigen::VectorXd& v) {
+      json a = json::array();
+      for (Eigen::Index k = 0; k < v.size(); ++k) a.push_back(std::isfinite(v[k]) ? json(v[k]) : json());
+      return a;
+    };
+    Eigen::MatrixXd J(3 * static_cast<Eigen::Index>(s.jacobians.size()), s.joint_torque_limits.size());
+    for (std::size_t i = 0; i < s.jacobians.size(); ++i) J.middleRows(3 * static_cast<Eigen::Index>(i), 3) = s.jacobians[i];
+    doc["hand_jacobian"] = MatrixJson(J);
+    doc["joint_torque_limits"] = limits(s.joint_torque_limits);
+    if (s.transmission.cols() > 0) {
+      doc["actuator_transmission"] = MatrixJson(s.transmission);
+      doc["actuator_effort_limits"] = limits(s.effort_upper);
+    }
+    if (s.structure.cols() > 0) doc["actuator_structure"] = MatrixJson(s.structure);
+    for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {  // max_force is the cap under statics
+      json& k = doc["contacts"][i];
+      const bool capped = s.contact_caps.size() > 0 && std::isfinite(s.contact_caps[static_cast<Eigen::Index>(i)]);
+      if (capped) k["max_force"] = s.contact_caps[static_cast<Eigen::Index>(i)];
+      else k.erase("max_force");
+    }
+  }
   return doc;
 }
 
 nlohmann::json ConventionsToJson(const quality::WrenchConventions& c) {
   json cone = {{"model", quality::ToString(c.cone.model)}};
   if (c.cone.model == quality::ConeModel::kLinear) cone["edges"] = c.cone.edges;
-  return {{"reference_point", VectorJson(c.reference_point)},
+  return {{"force_limits", quality::ToString(c.force_limits)},
+          {"reference_point", VectorJson(c.reference_point)},
           {"reference_point_source", quality::ToString(c.reference_point_source)},
           {"torque_radius", c.torque_radius},
           {"torque_radius_source", quality::ToString(c.torque_radius_source)},
@@ -465,6 +584,7 @@ nlohmann::json QualityResultToJson(const quality::EpsilonResult& r) {
             {"method", "support_function"},
             {"wrench_space", quality::ToString(r.space)},
             {"units", "N"}};
+  if (!r.unbounded_contacts.empty()) j["unbounded_contacts"] = r.unbounded_contacts;
   if (r.certificate) {
     j["certificate"] = VectorJson(*r.certificate);
     j["certificate_support"] = r.certificate_support;
@@ -497,6 +617,12 @@ nlohmann::json ContactsToJson(const ParsedGrasp& parsed) {
               {"friction", c.friction},
               {"max_force", c.max_force},
               {"max_force_source", ToString(parsed.max_force_source[i])}};
+    if (parsed.grasp.statics) {  // the statics set limits the force; max_force is only a cap
+      const Eigen::VectorXd& caps = parsed.grasp.statics->contact_caps;
+      const double cap = caps.size() > 0 ? caps[static_cast<Eigen::Index>(i)]
+                                         : std::numeric_limits<double>::infinity();
+      k["max_force"] = std::isfinite(cap) ? json(cap) : json();
+    }
     if (c.model == quality::ContactModel::kSoftFinger)
       k["torsional_friction"] = c.torsional_friction;
     if (parsed.realizable) {

@@ -29,9 +29,11 @@ enum class MaxForceSource {
   kFile,        ///< "max_force" in the file.
   kDefault,     ///< Absent: 1 N.
   kRealizable,  ///< Absent, and the file gives hand_jacobian + joint_torque_limits (Sec. III-C).
+  kStaticsCap,   ///< force_limits statics: the file's max_force, a cap of the contact's link.
+  kStaticsNone,  ///< force_limits statics, no max_force: only the hand's statics limit the force.
 };
 
-/// "file" / "default" / "realizable".
+/// "file" / "default" / "realizable" / "statics_cap" / "statics_none".
 const char* ToString(MaxForceSource source);
 
 /// Top-level fields ParseGraspDocument reads (docs/formats/grasp.md).
@@ -86,7 +88,7 @@ double LengthToMetres(const nlohmann::json& doc, const std::string& source_name)
 nlohmann::json GraspToJson(const quality::Grasp& grasp);
 
 /// {"reference_point", "reference_point_source", "torque_radius", "torque_radius_source",
-///  "force_bound", "cone": {"model", "edges"}, "wrench", "units"}.
+///  "force_bound", "cone": {"model", "edges"}, "force_limits", "wrench", "units"}.
 nlohmann::json ConventionsToJson(const quality::WrenchConventions& conventions);
 
 /// One Q_ε result: {"value", "lower", "upper", "status", "converged", "weakest_direction",

@@ -7,6 +7,7 @@
 #include "graspq/kinematics/actuation.h"
 #include "graspq/kinematics/forward_kinematics.h"
 #include "graspq/kinematics/jacobian.h"
+#include "graspq/planner/hand_statics.h"
 #include "graspq/quality/support.h"
 #include "graspq/quality/wrench_space.h"
 
@@ -49,6 +50,10 @@ void ScoringOptions::Validate() const {
                       min_force);
   GRASPQ_THROW_UNLESS(pgr_max_evaluations >= 0, "scoring.pgr_max_evaluations must be >= 0, got ",
                       pgr_max_evaluations);
+  GRASPQ_THROW_UNLESS(force_limits != quality::ForceLimitModel::kGiven,
+                      "scoring.force_limits must be statics or paper, got given");
+  GRASPQ_THROW_UNLESS(std::isfinite(link_force_cap) && link_force_cap > 0,
+                      "scoring.link_force_cap must be > 0 [N], got ", link_force_cap);
   cone.Validate();
   epsilon.Validate();
   pcr.Validate();
@@ -113,6 +118,17 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
     } else {
       cs[static_cast<std::size_t>(j)].max_force = options.default_max_force;
     }
+  }
+
+  m.grasp.force_limits = options.force_limits;
+  if (options.force_limits == quality::ForceLimitModel::kStatics) {
+    Eigen::VectorXd caps(nc);
+    for (int j = 0; j < nc; ++j)
+      caps[j] = fixed_link[static_cast<std::size_t>(j)] ? options.palm_max_force : options.link_force_cap;
+    HandStaticsModel hs = BuildHandStatics(hand, jacobians, limits, caps);
+    m.grasp.statics = std::move(hs.statics);
+    m.actuator_effort_source = std::move(hs.effort_source);
+    m.statics_transmission = hs.transmission;
   }
 
   // Actuation matrix: contacts moved by the same set of actuators share one group (one row, labelled

@@ -57,6 +57,11 @@ LpSolver::LpSolver(const LpConstraints& k) : impl_(std::make_unique<Impl>()) {
   glp_init_smcp(&impl_->parm);
   impl_->parm.msg_lev = GLP_MSG_OFF;
   impl_->parm.presolve = GLP_OFF;  // keeps the basis between solves (warm start)
+  // Tight primal/dual feasibility tolerances (GLPK's default 1e-7 would let the primal point violate
+  // rows by 1e-7 relative; the caller scales it into the rows, which would cost that much of Q's
+  // lower bound and keep the Q_ε loop from meeting its 1e-9 tolerance).
+  impl_->parm.tol_bnd = 1e-12;
+  impl_->parm.tol_dj = 1e-12;
 }
 
 LpSolver::~LpSolver() {

@@ -354,6 +354,7 @@ TEST(GraspJson, RealizableForcesFromHandJacobianAndTorqueLimits) {
   d["hand_jacobian"][7][2] = -0.01;
   d["joint_torque_limits"] = {0.5, 0.4, 1.0};
   d["contacts"][1].erase("max_force");
+  d["force_limits"] = "paper";  // Sec. III-C exactly (the default with a hand is statics)
   const app::ParsedGrasp p = app::ParseGraspDocument(d, "t");
   EXPECT_NEAR(p.grasp.contacts[0].max_force, 0.5 / 0.05, 1e-12);
   EXPECT_EQ(p.max_force_source[0], app::MaxForceSource::kRealizable);
@@ -366,6 +367,42 @@ TEST(GraspJson, RealizableForcesFromHandJacobianAndTorqueLimits) {
   // An unbounded realizable force without max_force is an error naming the contact.
   d["hand_jacobian"][0][0] = 0.0;
   ExpectParseError(d, {"contacts[0].max_force", "realizable"});
+}
+
+TEST(GraspJson, ForceLimitsStaticsParsesAndRoundTrips) {
+  json d = ValidDoc();
+  d["hand_jacobian"] = json::array();
+  for (int r = 0; r < 9; ++r) d["hand_jacobian"].push_back({0.01 * (r % 3 + 1), -0.02 * (r % 2), 0.015});
+  d["joint_torque_limits"] = json::array({0.5, nullptr, 1.0});
+  d["contacts"][1].erase("max_force");
+  d["force_limits"] = "statics";
+  const app::ParsedGrasp p = app::ParseGraspDocument(d, "t");
+  ASSERT_TRUE(p.grasp.statics.has_value());
+  EXPECT_EQ(p.grasp.force_limits, quality::ForceLimitModel::kStatics);
+  EXPECT_TRUE(std::isinf(p.grasp.statics->joint_torque_limits[1]));
+  EXPECT_EQ(p.max_force_source[0], app::MaxForceSource::kStaticsCap);
+  EXPECT_EQ(p.max_force_source[1], app::MaxForceSource::kStaticsNone);
+  EXPECT_TRUE(std::isinf(p.grasp.statics->contact_caps[1]));
+  EXPECT_EQ(app::ConventionsToJson(quality::ResolveConventions(p.grasp))["force_limits"], "statics");
+  // GraspToJson writes the statics back, so the file re-parses to the same limits.
+  const app::ParsedGrasp q = app::ParseGraspDocument(app::GraspToJson(p.grasp), "t2");
+  ASSERT_TRUE(q.grasp.statics.has_value());
+  EXPECT_EQ(q.grasp.statics->contact_caps, p.grasp.statics->contact_caps);
+  EXPECT_EQ(q.grasp.statics->jacobians[2], p.grasp.statics->jacobians[2]);
+  // Bad input names the field and the expected shape.
+  json bad = d;
+  bad["force_limits"] = "joints";
+  ExpectParseError(bad, {"force_limits", "joints"});
+  bad = d;
+  bad["actuator_transmission"] = json::array({{1.0}, {1.0}});
+  ExpectParseError(bad, {"actuator_transmission", "n_q = 3 rows", "2 x 1"});
+  bad = d;
+  bad["actuator_transmission"] = json::array({{1.0}, {1.0}, {0.5}});
+  bad["actuator_effort_limits"] = json::array({1.0, 2.0});
+  ExpectParseError(bad, {"actuator_effort_limits", "expected 1 entries"});
+  json no_hand = ValidDoc();
+  no_hand["force_limits"] = "statics";
+  ExpectParseError(no_hand, {"force_limits", "hand_jacobian"});
 }
 
 TEST(GraspJson, SchemaListsExactlyTheFieldsTheParserReads) {

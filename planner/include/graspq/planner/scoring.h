@@ -65,6 +65,15 @@ struct ScoringOptions {
   quality::ConeOptions cone;          ///< Linear, 8 edges by default.
   double default_max_force = 10.0;    ///< f_max [N] of contacts no joint torque limit bounds (> 0).
   double palm_max_force = 10.0;       ///< f_max [N] of contacts on links no joint moves (> 0).
+  /// Force-limit model of Q_S/Q_F/Q_U: kPaper (default for now: Sec. III-C scalars,
+  /// default_max_force / palm_max_force as above) or kStatics (the hand's statics, hand_statics.h;
+  /// not yet the default: see notes/22.md, the Q_ε loop can fail to converge on LP supports).
+  /// kGiven is refused.
+  quality::ForceLimitModel force_limits = quality::ForceLimitModel::kPaper;
+  /// kStatics: cap [N] of the normal force on each moving link (its contacts share it): the force
+  /// the link's structure, not a joint, resists (without it, a force in the null space of Jᵀ is
+  /// unbounded). Palm links are capped at palm_max_force. > 0.
+  double link_force_cap = 100.0;
   quality::EpsilonOptions epsilon;    ///< Q_ε computation (the same defaults as `graspq score`).
   quality::ContactStiffness contact_stiffness;  ///< Ks for PCR/PGR (default 1000 N/m).
   double min_force = 0.0;             ///< f_min [N] of the PCR margins (≥ 0).
@@ -86,6 +95,10 @@ struct GraspModel {
   quality::RealizableForces realizable;         ///< From the joint torque limits.
   Eigen::MatrixXd hand_jacobian;                ///< J, 3·nc × nq (world).
   Eigen::VectorXd joint_torque_limits;          ///< nq torque limits used [N·m] (+inf where none).
+  /// force_limits = statics: per actuator "actuator_effort" / "joint_efforts" (fallback), and how
+  /// the transmission was modelled (HandStaticsModel::transmission).
+  std::vector<std::string> actuator_effort_source;
+  std::string statics_transmission;
   quality::RobustnessModel robustness;          ///< Filled for PCR/PGR (see the file comment).
 };
 
