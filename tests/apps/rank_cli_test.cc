@@ -5,6 +5,7 @@
 
 #include "scratch_dir.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -148,6 +149,43 @@ TEST(RankCli, HandConfigurationsReproduceThePlanner) {
                   1e-9 * (1 + want[m]["value"].get<double>()))
           << item["id"] << " " << m;
     }
+  }
+}
+
+TEST(RankCli, WristPoseInEitherQuaternionOrderIsTheSamePose) {
+  const std::string hand = Data("hands/adaptive_gripper_3f/adaptive_gripper_3f.urdf");
+  const CliResult p = RunCli("plan --hand " + Quote(hand) +
+                             " --object cylinder:0.03x0.1 --samples 64 --grasps 1 --no-table --no-refine --no-approach");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const json plan = json::parse(p.out);
+  ASSERT_FALSE(plan.at("grasps").empty()) << "the planner found no grasp to compare with";
+  const json& pose = plan["grasps"][0]["wrist_pose"];
+  const json& q = plan["grasps"][0]["q"];
+  json c = json::array();
+  c.push_back({{"id", "wxyz"}, {"wrist_pose", {{"position", pose["position"]}, {"quaternion_wxyz", pose["quaternion_wxyz"]}}},
+               {"q", q}, {"close", false}});
+  c.push_back({{"id", "xyzw"}, {"wrist_pose", {{"position", pose["position"]}, {"quaternion_xyzw", pose["quaternion_xyzw"]}}},
+               {"q", q}, {"close", false}});
+  json bad = pose;
+  bad["quaternion_xyzw"] = {pose["quaternion_xyzw"][1], pose["quaternion_xyzw"][0], pose["quaternion_xyzw"][2],
+                            pose["quaternion_xyzw"][3]};
+  const std::string path = Temp("orders.json"), bad_path = Temp("orders_bad.json");
+  std::ofstream(path) << json({{"defaults", {{"hand", hand}, {"object", "cylinder:0.03x0.1"}}}, {"candidates", c}}).dump();
+  const CliResult r = RunCli("rank " + Quote(path) + " --measures Q_S,Q_U --sort-by Q_U");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json list = json::parse(r.out).at("candidates");
+  ASSERT_EQ(list.size(), 2u);
+  for (const char* m : {"Q_S", "Q_U"}) {
+    EXPECT_EQ(list[0]["measures"][m]["value"], list[1]["measures"][m]["value"]) << m;
+  }
+  EXPECT_EQ(list[0]["wrist_pose"]["quaternion_xyzw"], list[1]["wrist_pose"]["quaternion_xyzw"]);
+  // Both orders given but not the same rotation: refused, naming the field.
+  if (std::abs(pose["quaternion_xyzw"][0].get<double>() - pose["quaternion_xyzw"][1].get<double>()) > 1e-3) {
+    c[0]["wrist_pose"] = bad;
+    std::ofstream(bad_path) << json({{"defaults", {{"hand", hand}, {"object", "cylinder:0.03x0.1"}}}, {"candidates", c}}).dump();
+    const CliResult b = RunCli("rank " + Quote(bad_path) + " --measures Q_S --sort-by Q_S");
+    EXPECT_EQ(b.exit_code, 2) << b.out;
+    EXPECT_NE(b.err.find("give different rotations"), std::string::npos) << b.err;
   }
 }
 
@@ -410,11 +448,10 @@ TEST(RankCliStream, ShardsPartitionTheCandidatesAndResumeContinuesACutStream) {
 }
 
 TEST(RankCliStream, ANumericalFailureIsRecordedWithAReproducerAndTheRunGoesOn) {
-  // two_finger_realizable with μ = 0.91 makes qhull fail (QH6271 topology error, "wide merge") while
-  // building the inner polytope of Q_F: a real numerical failure of the library found by this work (if the
+  // tests/data/qhull_wide_merge_exact_cone.json makes qhull fail (QH6271 topology error, "wide merge") while
+  // adding a support point of GWS_F: a real numerical failure of the library, found by a seeded fuzz (if the
   // library learns to handle it, replace this candidate by another that throws).
-  json bad = ReadJson(Data("grasps/two_finger_realizable.json"));
-  for (auto& c : bad["contacts"]) c["friction"] = 0.91;
+  const json bad = ReadJson(std::string(GRASPQ_TEST_DATA_DIR) + "/qhull_wide_merge_exact_cone.json");
   const std::string path = Temp("numerical.jsonl");
   WriteLines(path, {json({{"id", "before"}, {"grasp", ReadJson(Data("grasps/fig1_three_contacts.json"))}}).dump(),
                     json({{"id", "qhull"}, {"grasp", bad}}).dump(),

@@ -87,8 +87,12 @@ def test_epsilon_from_arrays_equals_cli(name, data_dir, score_cli):
         assert r.status == m["status"]
         assert r.support_queries == m["support_queries"]
         np.testing.assert_allclose(r.weakest_direction, m["weakest_direction"], rtol=0, atol=TOL)
-        assert_json_close(r.conventions.to_dict(), {k: v for k, v in ref["conventions"].items()
-                                                     if k not in ("actuation", "file_length_unit_in_m")})
+        want = {k: v for k, v in ref["conventions"].items() if k not in ("actuation", "file_length_unit_in_m")}
+        # The arrays pass every contact's force bound explicitly, so the force-limit model is `given`, even
+        # where the CLI derived the same bounds from the file's hand Jacobian (`paper`, Sec. III-C).
+        assert ref["conventions"].get("force_limits") in ("given", "paper")
+        want["force_limits"] = "given"
+        assert_json_close(r.conventions.to_dict(), want)
         assert_json_close(r.to_dict(), m)
 
 
