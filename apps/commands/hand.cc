@@ -57,7 +57,8 @@ nlohmann::json ShapeJson(const kinematics::CollisionShape& s) {
   const Eigen::Quaterniond r(s.X_LG.linear());
   nlohmann::json j = {{"type", kinematics::ShapeTypeName(s.type)},
                       {"xyz", Vec(s.X_LG.translation())},
-                      {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}}};
+                      {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}},
+                      {"quaternion_xyzw", {r.x(), r.y(), r.z(), r.w()}}};
   switch (s.type) {
     case kinematics::ShapeType::kBox: j["size"] = Vec(s.box_size); break;
     case kinematics::ShapeType::kCylinder: j["radius"] = s.radius; j["length"] = s.length; break;
@@ -335,6 +336,7 @@ nlohmann::json FkJson(const FkArgs& args) {
     links.push_back({{"name", m.links[l].name},
                      {"position", Vec(X[l].translation())},
                      {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}},
+                     {"quaternion_xyzw", {r.x(), r.y(), r.z(), r.w()}},
                      {"rotation", Rows(X[l].linear())}});
   }
   nlohmann::json tips = nlohmann::json::array();

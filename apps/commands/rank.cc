@@ -38,6 +38,7 @@
 #include "graspq/planner/parallel.h"
 #include "io/candidates_json.h"
 #include "io/output.h"
+#include "io/result_scene.h"
 
 namespace graspq::app {
 namespace {
@@ -59,6 +60,7 @@ struct RankArgs {
   std::string sort_by = "Q_F";
   std::string out_prefix, out_json, out_csv;
   std::string stream_prefix;
+  std::string scene;  // --scene FILE.glb|FILE.html: the ranked hand-configuration candidates
   std::string failures_dir;
   std::string shard = "0/1";
   std::string on_error = "stop";
@@ -273,6 +275,9 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
   if (a.sort) return RunSort(a, ctx);
   GRASPQ_THROW_UNLESS(!a.resume || !a.stream_prefix.empty(), "--resume needs --stream PREFIX (the scored stream to "
                       "continue)");
+  GRASPQ_THROW_UNLESS(a.scene.empty() || a.top_k > 0 || a.stream_prefix.empty(),
+                      "--scene needs the ranked document: give --top K, or drop --stream");
+  if (!a.scene.empty()) CheckSceneFileName(a.scene, "--scene");
   const experiments::ShardSpec shard = experiments::ParseShard(a.shard);
   const bool skip_invalid = a.on_error == "skip";
   std::vector<std::string> columns;  // measure order as in RankMeasureNames
@@ -433,6 +438,7 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
     text = doc.dump(2) + "\n";
   }
   // Final results are complete here (`doc`, and the stream files): the place for further consumers.
+  if (!a.scene.empty()) WriteResultSceneFile(a.scene, doc, a.candidates, {"all"});
   if (a.format == OutputFormat::kJson) {
     *ctx.out << text;
   } else {
@@ -464,6 +470,9 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
                                           "--sort, PREFIX.jsonl and PREFIX.csv");
   cmd->add_option("--out-json", a->out_json, "Write the ranked list as JSON to this file (--sort: JSON Lines)");
   cmd->add_option("--out-csv", a->out_csv, "Write the ranked list as CSV to this file");
+  cmd->add_option("--scene", a->scene,
+                  "Also write the ranked hand-configuration candidates as a glTF scene (FILE.glb) or viewer page "
+                  "(FILE.html); needs the ranked document (--top K, or no --stream)");
   cmd->add_option("--stream", a->stream_prefix,
                   "Scored stream: PREFIX.jsonl and PREFIX.csv, every candidate in input order, written as results "
                   "complete (memory independent of the number of candidates); without --top no ranked list is kept");

@@ -123,7 +123,8 @@ void ScoreHand(const Candidate& c, const RankScoring& s, json* item) {
   (*item)["object"] = g.object_spec;
   (*item)["closing_status"] = e.closing_status;
   (*item)["retreat"] = e.retreat;
-  (*item)["wrist_pose"] = {{"position", Vec(e.X_WH.translation())}, {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}}};
+  (*item)["wrist_pose"] = {{"position", Vec(e.X_WH.translation())}, {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}},
+                         {"quaternion_xyzw", {r.x(), r.y(), r.z(), r.w()}}};
   (*item)["q_preshape"] = Vec(e.q_preshape);
   (*item)["q"] = Vec(e.q);
   (*item)["hand_contacts"] = contacts;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "graspq/common/error.h"
@@ -53,17 +54,29 @@ std::string String(const json& j, const std::string& where) {
 Eigen::Isometry3d Pose(const json& j, const std::string& where) {
   GRASPQ_THROW_UNLESS(j.is_object(), where, ": expected {\"position\", \"quaternion_wxyz\"} or {\"matrix\"}");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (j.contains("position") || j.contains("quaternion_wxyz")) {
+  if (j.contains("position") || j.contains("quaternion_wxyz") || j.contains("quaternion_xyzw")) {
     if (j.contains("position")) {
       const auto p = Numbers(j["position"], where + ".position", 3);
       X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
     }
+    // Either order (w, x, y, z: Eigen / SynGrasp; x, y, z, w: ROS); both must then be the same rotation.
+    std::optional<Eigen::Matrix3d> R_wxyz, R_xyzw;
     if (j.contains("quaternion_wxyz")) {
       const auto q = Numbers(j["quaternion_wxyz"], where + ".quaternion_wxyz", 4);
       Eigen::Quaterniond r(q[0], q[1], q[2], q[3]);
       GRASPQ_THROW_UNLESS(r.norm() > 1e-9, where, ".quaternion_wxyz: zero quaternion");
-      X.linear() = r.normalized().toRotationMatrix();
+      R_wxyz = r.normalized().toRotationMatrix();
     }
+    if (j.contains("quaternion_xyzw")) {
+      const auto q = Numbers(j["quaternion_xyzw"], where + ".quaternion_xyzw", 4);
+      Eigen::Quaterniond r(q[3], q[0], q[1], q[2]);
+      GRASPQ_THROW_UNLESS(r.norm() > 1e-9, where, ".quaternion_xyzw: zero quaternion");
+      R_xyzw = r.normalized().toRotationMatrix();
+    }
+    GRASPQ_THROW_UNLESS(!R_wxyz || !R_xyzw || (*R_wxyz - *R_xyzw).norm() < 1e-9, where,
+                        ": quaternion_wxyz and quaternion_xyzw give different rotations");
+    if (R_wxyz) X.linear() = *R_wxyz;
+    else if (R_xyzw) X.linear() = *R_xyzw;
     return X;
   }
   GRASPQ_THROW_UNLESS(j.contains("matrix"), where, ": expected \"position\"/\"quaternion_wxyz\" or \"matrix\"");

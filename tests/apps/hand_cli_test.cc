@@ -86,6 +86,13 @@ TEST(HandCli, FkPrintsLinkPosesFingertipsAndPointJacobians) {
   ASSERT_EQ(j["actuation_groups"].size(), 2u);
   EXPECT_EQ(j["actuation_groups"][0].size(), 4u);  // index j1..j4 move index_link4
   EXPECT_TRUE(j["within_limits"].get<bool>());
+  // Every link pose gives both quaternion orders: x-y-z-w (ROS) is w-x-y-z reordered.
+  for (const auto& link : j["links"]) {
+    const auto& wxyz = link["quaternion_wxyz"];
+    const auto& xyzw = link["quaternion_xyzw"];
+    ASSERT_EQ(xyzw.size(), 4u) << link["name"];
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(xyzw[k], wxyz[(k + 1) % 4]) << link["name"];
+  }
 }
 
 TEST(HandCli, FkWithSynergyAndPose) {

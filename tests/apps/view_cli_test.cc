@@ -127,6 +127,19 @@ TEST(ViewCli, RankResultOfHandConfigurations) {
   for (std::size_t s = 0; s < list.size(); ++s) {
     EXPECT_EQ(CountKind(doc, s, "contact"), static_cast<int>(list[s]["hand_contacts"].size()));
   }
+  // `rank --scene` writes the same scene as `view --grasp all` on rank's output.
+  const std::string ranked2 = Temp("ranked2.json"), scene = Temp("rank_scene.glb");
+  const CliResult with_scene = RunCli("rank " + Quote(cands) + " --measures Q_U --sort-by Q_U --out-json " +
+                                      Quote(ranked2) + " --scene " + Quote(scene));
+  ASSERT_EQ(with_scene.exit_code, 0) << with_scene.err;
+  EXPECT_EQ(Slurp(scene), Slurp(out));
+  // A scored stream without the ranked document has nothing to draw: refused before any work.
+  const std::string refused = Temp("refused.glb");
+  const CliResult bad = RunCli("rank " + Quote(cands) + " --measures Q_U --sort-by Q_U --stream " + Quote(Temp("stream")) +
+                               " --scene " + Quote(refused));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--scene needs the ranked document"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::ifstream(refused).good());
 }
 
 TEST(ViewCli, BadInputIsExitTwoWithNothingWritten) {
