@@ -13,6 +13,7 @@
 #include "graspq/common/error.h"
 #include "graspq/kinematics/kinematics.h"
 #include "io/output.h"
+#include "io/number_text.h"
 
 namespace graspq::app {
 namespace {
@@ -259,23 +260,13 @@ std::string InfoTable(const nlohmann::json& j) {
 // "a,b,c" -> numbers; errors name the option and the entry.
 std::vector<double> ParseList(const std::string& text, const std::string& option) {
   std::vector<double> out;
-  std::stringstream parts(text);
-  std::string item;
   int index = 0;
-  while (std::getline(parts, item, ',')) {
+  for (const std::string& item : SplitList(text, ',')) {
     const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
     const std::string t = b == std::string::npos ? "" : item.substr(b, e - b + 1);
-    size_t used = 0;
-    double v = 0;
-    bool ok = !t.empty();
-    try {
-      v = ok ? std::stod(t, &used) : 0;
-    } catch (const std::exception&) {
-      ok = false;
-    }
-    GRASPQ_THROW_UNLESS(ok && used == t.size() && std::isfinite(v), option, ": entry ", index, " '", t,
-                        "' is not a finite number");
-    out.push_back(v);
+    const std::optional<double> v = ParseFiniteNumber(t);
+    GRASPQ_THROW_UNLESS(v.has_value(), option, ": entry ", index, " '", t, "' is not a finite number");
+    out.push_back(*v);
     ++index;
   }
   GRASPQ_THROW_UNLESS(!out.empty(), option, ": empty list");

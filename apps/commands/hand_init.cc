@@ -15,6 +15,7 @@
 #include "graspq/common/error.h"
 #include "graspq/kinematics/kinematics.h"
 #include "io/output.h"
+#include "io/number_text.h"
 
 namespace graspq::app {
 namespace {
@@ -25,23 +26,9 @@ struct InitArgs {
 };
 
 Eigen::Vector3d ParseVector3(const std::string& text, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    GRASPQ_THROW_UNLESS(used == item.size() && used > 0 && std::isfinite(x), what, ": '", text,
-                        "' is not X,Y,Z (three numbers)");
-    v.push_back(x);
-  }
-  GRASPQ_THROW_UNLESS(v.size() == 3, what, ": '", text, "' is not X,Y,Z (three numbers)");
-  return {v[0], v[1], v[2]};
+  const std::optional<std::vector<double>> v = ParseNumberList(text, ',');
+  GRASPQ_THROW_UNLESS(v && v->size() == 3, what, ": '", text, "' is not X,Y,Z (three numbers)");
+  return {(*v)[0], (*v)[1], (*v)[2]};
 }
 
 // Loads the hand with the drafted sidecar (written to a private temporary file) to prove the draft valid.

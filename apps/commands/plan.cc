@@ -21,6 +21,7 @@
 #include "graspq/objects/primitives.h"
 #include "graspq/planner/planner.h"
 #include "io/grasp_json.h"
+#include "io/number_text.h"
 #include "io/output.h"
 #include "io/result_scene.h"
 
@@ -60,19 +61,11 @@ bool FileExists(const std::string& path) {
 
 std::vector<double> ParseNumbers(const std::string& text, const std::string& what) {
   std::vector<double> v;
-  std::string token;
-  std::istringstream in(text);
-  while (std::getline(in, token, 'x')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    GRASPQ_THROW_UNLESS(used == token.size() && !token.empty() && std::isfinite(x) && x > 0, "--object ", what,
-                        ": '", token, "' is not a positive number (sizes in metres, separated by 'x')");
-    v.push_back(x);
+  for (const std::string& token : SplitList(text, 'x')) {
+    const std::optional<double> x = ParseFiniteNumber(token);
+    GRASPQ_THROW_UNLESS(x && *x > 0, "--object ", what, ": '", token,
+                        "' is not a positive number (sizes in metres, separated by 'x')");
+    v.push_back(*x);
   }
   return v;
 }

@@ -6,6 +6,7 @@
 
 #include "graspq/common/error.h"
 #include "graspq/kinematics/forward_kinematics.h"
+#include "io/number_text.h"
 
 namespace graspq::app {
 
@@ -39,23 +40,9 @@ ToolFrame ParseToolFrame(const kinematics::HandModel& hand, const std::string& s
   GRASPQ_THROW_UNLESS(t.link >= 0, "--tcp '", spec, "': '", link, "' is not a link of hand ", hand.name, " (links: ",
                       names, ")");
   if (colon != std::string::npos) {
-    std::vector<double> v;
-    std::stringstream in(spec.substr(colon + 1));
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      std::size_t used = 0;
-      double x = 0;
-      try {
-        x = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      GRASPQ_THROW_UNLESS(used == item.size() && used > 0 && std::isfinite(x), "--tcp '", spec,
-                          "': the offset must be x,y,z in metres");
-      v.push_back(x);
-    }
-    GRASPQ_THROW_UNLESS(v.size() == 3, "--tcp '", spec, "': the offset must be x,y,z in metres");
-    t.p_L = Eigen::Vector3d(v[0], v[1], v[2]);
+    const std::optional<std::vector<double>> v = ParseNumberList(spec.substr(colon + 1), ',');
+    GRASPQ_THROW_UNLESS(v && v->size() == 3, "--tcp '", spec, "': the offset must be x,y,z in metres");
+    t.p_L = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
   }
   return t;
 }
