@@ -125,6 +125,12 @@ void ScoreHand(const Candidate& c, const RankScoring& s, json* item) {
   (*item)["retreat"] = e.retreat;
   (*item)["wrist_pose"] = {{"position", Vec(e.X_WH.translation())}, {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}},
                          {"quaternion_xyzw", {r.x(), r.y(), r.z(), r.w()}}};
+  {
+    const Eigen::Quaterniond r_WO(g.scene.X_WO.linear());
+    (*item)["X_WO"] = {{"position", Vec(g.scene.X_WO.translation())},
+                       {"quaternion_wxyz", {r_WO.w(), r_WO.x(), r_WO.y(), r_WO.z()}},
+                       {"quaternion_xyzw", {r_WO.x(), r_WO.y(), r_WO.z(), r_WO.w()}}};
+  }
   (*item)["q_preshape"] = Vec(e.q_preshape);
   (*item)["q"] = Vec(e.q);
   (*item)["hand_contacts"] = contacts;

@@ -126,6 +126,8 @@ TEST(ViewCli, RankResultOfHandConfigurations) {
   ASSERT_EQ(doc["scenes"].size(), list.size());
   for (std::size_t s = 0; s < list.size(); ++s) {
     EXPECT_EQ(CountKind(doc, s, "contact"), static_cast<int>(list[s]["hand_contacts"].size()));
+    // The record states where the object was (on the table), so the scene puts it where the hand grasped it.
+    EXPECT_EQ(list[s]["X_WO"]["position"], plan["problem"]["X_WO"]["position"]) << s;
   }
   // `rank --scene` writes the same scene as `view --grasp all` on rank's output.
   const std::string ranked2 = Temp("ranked2.json"), scene = Temp("rank_scene.glb");
