@@ -172,8 +172,11 @@ TEST(MeshHandCli, PackagePathOptionAndEnvironment) {
   r = RunCli("hand info " + urdf + " --package-path /nonexistent_dir");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "--package-path: '/nonexistent_dir' is not a directory")) << r.err;
-  r = graspq::testing::RunCli("hand info " + urdf + " --package-path /tmp --package-path '" + dir + "ws'");
-  EXPECT_EQ(r.exit_code, 0) << r.err;  // repeatable
+  // Repeatable; the first directory is an empty one of this test's own (a shared one such as /tmp can hold
+  // another test's broken copy of the package at the same moment under ctest -j).
+  fs::create_directories(dir + "empty");
+  r = graspq::testing::RunCli("hand info " + urdf + " --package-path '" + dir + "empty' --package-path '" + dir + "ws'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   // The environment: RunCli runs through /bin/sh, so an assignment prefix sets it for the child only.
   const std::string env = "ROS_PACKAGE_PATH='" + dir + "ws/src' ";
   const std::string cmd = env + "'" + GRASPQ_CLI + "' hand info " + urdf + " >/dev/null 2>&1";
