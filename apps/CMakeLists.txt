@@ -31,6 +31,8 @@ add_library(graspq_app STATIC
   commands/rank_records.cc
   io/candidates_json.cc
   commands/plan.cc
+  commands/plan_request.cc
+  io/plan_json.cc
   commands/view.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 // `graspq plan --hand H --object O ...`: the planner (graspq::planner::PlanGrasps) from the command line.
-// Builds the whole JSON document (or table) before printing; progress bar on stderr when it is a TTY.
+// Builds the whole JSON document (apps/io/plan_json.h) or table before printing; progress bar on stderr when
+// it is a TTY. The planning options live in commands/plan_request.h (shared with the Python package).
 #include <sys/stat.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 
 #include "commands/command.h"
 #include "commands/hand_options.h"
+#include "commands/plan_request.h"
 #include "commands/tool_frame.h"
 #include "graspq/common/error.h"
 #include "graspq/common/version.h"
@@ -23,6 +25,7 @@
 #include "io/grasp_json.h"
 #include "io/number_text.h"
 #include "io/output.h"
+#include "io/plan_json.h"
 #include "io/result_scene.h"
 
 namespace graspq::app {
@@ -33,22 +36,13 @@ struct PlanArgs {
   std::string sidecar;
   std::string object;
   double object_scale = 1.0;
-  std::string objective = "qu";
-  int grasps = 5;
-  double time = 30.0;
-  int samples = 2000;
-  std::uint64_t seed = 1;
-  int threads = 0;
+  PlanRequest request;  // the planning options (commands/plan_request.h)
   std::string out;
   std::string scene;  // --scene FILE.glb|FILE.html
   OutputFormat format = OutputFormat::kJson;
-  double friction = 0.5;
-  double table_height = 0.0;
   bool no_table = false;
   bool no_refine = false;
   bool no_approach = false;
-  std::string preshape = "auto";
-  int synergies = 0;
   bool quiet = false;
   std::vector<std::string> package_path;
   std::string tcp;
@@ -70,275 +64,6 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& wha
   return v;
 }
 
-
-// ---- JSON ----
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-nlohmann::json Vec(const Eigen::VectorXd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Num(v[i]));
-  return a;
-}
-nlohmann::json Vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-nlohmann::json Rows(const Eigen::MatrixXd& m) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(Vec(m.row(r).transpose()));
-  return a;
-}
-nlohmann::json PoseJson(const Eigen::Isometry3d& X) { return PoseJsonBothOrders(X); }
-
-const char* ContactModelName(quality::ContactModel m) {
-  return m == quality::ContactModel::kSoftFinger ? "soft_finger" : "hard_finger";
-}
-
-/// The grasp document that `graspq score` reads (docs/formats/grasp.md): the contact set with its
-/// conventions and actuation (apps/io/grasp_json.h's serialiser), plus the hand Jacobian and the robustness
-/// fields (apps/io/robustness_json.h) with the PGR budget the planner used.
-nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::ScoringOptions& o) {
-  nlohmann::json j = GraspToJson(m.grasp);
-  j["hand_jacobian"] = Rows(m.hand_jacobian);
-  j["synergies"] = Rows(m.robustness.synergies);
-  j["joint_stiffness"] = Vec(m.robustness.joint_stiffness.diagonal());
-  j["contact_stiffness"] = {{"tangential", m.robustness.contact_stiffness.tangential},
-                            {"normal", m.robustness.contact_stiffness.normal}};
-  j["min_force"] = m.robustness.min_force;
-  j["pcr_method"] = quality::PcrMethodName(o.pcr.method);
-  j["pgr_budget"] = {{"max_evaluations", o.pgr_max_evaluations}};
-  return j;
-}
-
-nlohmann::json EpsilonJson(const quality::EpsilonResult& r) {
-  nlohmann::json j = QualityResultToJson(r);  // the same form as `graspq score`
-  j["force_closure"] = r.status == quality::EpsilonStatus::kForceClosure;
-  return j;
-}
-
-nlohmann::json MeasuresJson(const planner::GraspMeasures& m) {
-  nlohmann::json j = {{"Q_S", EpsilonJson(m.q_s)}, {"Q_F", EpsilonJson(m.q_f)}, {"Q_U", EpsilonJson(m.q_u)}};
-  if (m.pcr) {
-    j["PCR"] = {{"value", m.pcr->value},
-                {"status", quality::PcrStatusName(m.pcr->status)},
-                {"method", quality::PcrMethodName(m.pcr->method)},
-                {"min_margin_N", m.pcr->min_margin}};
-  }
-  if (m.pgr) {
-    j["PGR"] = {{"value", m.pgr->value},
-                {"status", quality::PgrStatusName(m.pgr->status)},
-                {"evaluated", m.pgr->evaluated},
-                {"total", m.pgr->total},
-                {"upper_bound", Num(m.pgr->upper_bound)}};
-  }
-  return j;
-}
-
-struct PlanJsonInput {
-  const kinematics::HandModel& hand;
-  const objects::ObjectModel& object;
-  const planner::PlanningScene& scene;
-  const planner::PlannerOptions& options;
-  const planner::PlanResult& result;
-  std::string hand_arg, object_arg;
-};
-
-nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g) {
-  const auto& hand = in.hand;
-  nlohmann::json joints = nlohmann::json::object();
-  for (int k = 0; k < hand.nq(); ++k) joints[hand.QName(k)] = g.q[k];
-  nlohmann::json hc = nlohmann::json::array();
-  for (std::size_t j = 0; j < g.contacts.size(); ++j) {
-    const auto& c = g.contacts[j];
-    hc.push_back({{"point", Vec3(c.p_W)},
-                  {"normal", Vec3(c.n_W)},
-                  {"link", hand.links[static_cast<std::size_t>(c.link)].name},
-                  {"finger", hand.FingerName(c.link)},
-                  {"actuator", g.model.contact_actuators[j]},
-                  {"max_force", g.model.grasp.contacts[j].max_force},
-                  {"gap", c.gap},
-                  {"object_face", c.face}});
-  }
-  nlohmann::json path = nlohmann::json::array();
-  for (const auto& X : g.approach.path) {
-    const Eigen::Quaterniond q(X.linear());
-    path.push_back({X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z()});
-  }
-  nlohmann::json j;
-  j["rank"] = g.rank;
-  j["objective"] = planner::ObjectiveName(in.options.objective);
-  j["score"] = g.score;
-  j["force_closure"] = g.force_closure;
-  j["refined"] = g.refined;
-  j["candidate"] = g.candidate;
-  j["wrist_pose"] = PoseJson(g.X_WH);
-  j["pregrasp_pose"] = PoseJson(g.sample.X_WH);
-  j["joint_values"] = joints;
-  j["q"] = Vec(g.q);
-  j["q_preshape"] = Vec(g.q_preshape);
-  j["activation"] = Vec(g.sample.activation);
-  j["hand_contacts"] = hc;
-  j["measures"] = MeasuresJson(g.measures);
-  j["approach"] = {{"status", planner::ApproachStatusName(g.approach.status)},
-                   {"success", g.approach.success},
-                   {"checked", g.approach.status != planner::ApproachStatus::kNotChecked},
-                   {"start_pose", PoseJson(g.approach.X_WH_start)},
-                   {"backoff_direction", {g.approach.backoff_W.x(), g.approach.backoff_W.y(), g.approach.backoff_W.z()}},
-                   {"backoff_tilt_deg", g.approach.backoff_tilt_deg},
-                   {"path_length", g.approach.path_length},
-                   {"iterations", g.approach.iterations},
-                   {"seconds", g.approach.seconds},
-                   {"path_xyz_wxyz", path}};
-  j["actuation_rows"] = g.model.actuator_labels;
-  // Issue 22: the force-limit model of the measures, and where the actuator efforts came from.
-  j["force_limits"] = {{"model", quality::ToString(g.model.grasp.force_limits)},
-                       {"transmission", g.model.statics_transmission},
-                       {"actuator_effort_source", g.model.actuator_effort_source}};
-  j["timings_s"] = {{"quality", g.times.quality}};
-  // Feed this to `graspq score` (e.g. jq '.grasps[0].grasp' plan.json | graspq score -).
-  j["grasp"] = ScoreableGraspJson(g.model, in.options.scoring);
-  return j;
-}
-
-nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
-  const auto& r = in.result;
-  const auto& s = r.summary;
-  const auto& o = in.options;
-  nlohmann::json grasps = nlohmann::json::array();
-  for (const auto& g : r.grasps) grasps.push_back(GraspJson(in, g));
-  nlohmann::json obstacles = nlohmann::json::array();
-  for (const auto& ob : in.scene.obstacles) {
-    if (ob.type == planner::Obstacle::Type::kHalfspace) {
-      obstacles.push_back({{"name", ob.name}, {"type", "halfspace"}, {"normal", Vec3(ob.normal_W)}, {"offset", ob.offset}});
-    } else {
-      obstacles.push_back({{"name", ob.name}, {"type", "box"}, {"size", Vec3(ob.size)}, {"pose", PoseJson(ob.X_WB)}});
-    }
-  }
-  std::size_t fc = 0;
-  for (const auto& g : r.grasps) fc += g.force_closure ? 1 : 0;
-  std::string message;
-  if (r.status == planner::PlanStatus::kNoGraspFound) {
-    message = std::string("no grasp with a positive ") + planner::ObjectiveName(o.objective) +
-              " (no force-closure grasp for Q) in " + std::to_string(s.samples) + " samples; see summary.rejections";
-  } else {
-    message = std::to_string(r.grasps.size()) + " grasp(s) found, " + std::to_string(fc) + " force closure (Q_U > 0)";
-  }
-  nlohmann::json rejections = nlohmann::json::object();
-  for (const auto& [k, v] : s.rejections) rejections[k] = v;
-  const Eigen::Vector3d p_WCm = in.scene.X_WO * in.object.mass_properties().p_OCm;
-  return {
-      {"graspq_version", kVersion},
-      {"command", "plan"},
-      {"status", planner::PlanStatusName(r.status)},
-      {"message", message},
-      {"problem",
-       {{"hand", {{"name", in.hand.name}, {"urdf", in.hand_arg}, {"sidecar", in.hand.sidecar_path}}},
-        {"object",
-         {{"name", in.object.name()},
-          {"argument", in.object_arg},
-          {"triangles", in.object.triangle_count()},
-          {"center_of_mass_W", Vec3(p_WCm)},
-          {"torque_radius", in.object.torque_radius()}}},
-        {"X_WO", PoseJson(in.scene.X_WO)},
-        {"obstacles", obstacles},
-        {"objective", planner::ObjectiveName(o.objective)}}},
-      {"options",
-       {{"grasps", o.grasps},
-        {"time_limit_s", o.time_limit},
-        {"max_samples", o.max_samples},
-        {"seed", o.seed},
-        {"threads", s.threads},
-        {"batch_size", o.batch_size},
-        {"approach_ratio", o.sampler.approach_ratio},
-        {"preshape", {{"kind", r.preshape_kind}, {"basis", r.preshape_basis}, {"labels", r.activation_labels}}},
-        {"closing",
-         {{"step_rad", o.closing.step},
-          {"linear_step_m", o.closing.linear_step},
-          {"contact_tolerance_m", o.closing.contact_tolerance},
-          {"patch_tolerance_m", o.closing.patch_tolerance},
-          {"max_contacts_per_link", o.closing.max_contacts_per_link},
-          {"wrist_compliance", o.closing.wrist_compliance}}},
-        {"refinement",
-         {{"enabled", o.refinement.enabled},
-          {"algorithm", planner::RefineAlgorithmName(o.refinement.nlopt.algorithm)},
-          {"max_evaluations", o.refinement.nlopt.max_evaluations}}},
-        {"distinct_distance_m", o.distinct_distance},
-        {"approach_check", o.approach.enabled}}},
-      {"conventions",
-       {{"units", {{"length", "m"}, {"angle", "rad"}, {"force", "N"}, {"torque", "N*m"}}},
-        {"frames", "world W; the object rests at X_WO; wrist pose = hand root frame H in W"},
-        {"reference_point", "object centre of mass (world), given explicitly per grasp"},
-        {"torque_radius", "object torque radius (largest distance centre of mass - surface), per grasp"},
-        {"friction", o.scoring.friction},
-        {"contact_model", ContactModelName(o.scoring.contact_model)},
-        {"force_bound", quality::ToString(o.scoring.force_bound)},
-        {"cone", {{"model", quality::ToString(o.scoring.cone.model)}, {"edges", o.scoring.cone.edges}}},
-        {"force_limits", quality::ToString(o.scoring.force_limits)},
-        {"link_force_cap_N", o.scoring.link_force_cap},
-        {"max_force", o.scoring.force_limits == quality::ForceLimitModel::kStatics
-                          ? "statics: the hand's statics set (joint and actuator efforts); per-link caps"
-                          : "realizable normal force from the joint torque limits (per finger)"},
-        {"default_max_force_N", o.scoring.default_max_force},
-        {"palm_max_force_N", o.scoring.palm_max_force},
-        {"normal", "inward (into the object)"}}},
-      {"grasps", grasps},
-      {"summary",
-       {{"samples", s.samples},
-        {"approach_samples", s.approach_samples},
-        {"accepted", s.accepted},
-        {"rejections", rejections},
-        {"batches", s.batches},
-        {"stop_reason", s.stop_reason},
-        {"refined", s.refined},
-        {"refine_improved", s.refine_improved},
-        {"refine_evaluations", s.refine_evaluations},
-        {"refine_time_limited", s.refine_time_limited},
-        {"evaluations_per_second", s.evaluations_per_second},
-        {"collision_checks", s.collision_checks},
-        {"seed", s.seed},
-        {"threads", s.threads},
-        {"hand_reach_m", s.reach},
-        {"timings_s",
-         {{"total", s.total_seconds},
-          {"sampling", s.sampling_seconds},
-          {"refinement", s.refine_seconds},
-          {"measures", s.measures_seconds},
-          {"approach", s.approach_seconds},
-          {"closing_thread_sum", s.times.closing},
-          {"kinematics_thread_sum", s.times.kinematics},
-          {"quality_thread_sum", s.times.quality}}},
-        {"versions", s.versions}}}};
-}
-
-std::string PlanResultTable(const nlohmann::json& doc) {
-  std::ostringstream t;
-  t << std::fixed;
-  const auto& sum = doc["summary"];
-  t << "graspq plan: " << doc["problem"]["hand"]["name"].get<std::string>() << " on "
-    << doc["problem"]["object"]["name"].get<std::string>() << ", objective "
-    << doc["problem"]["objective"].get<std::string>() << "\n";
-  t << "status: " << doc["status"].get<std::string>() << " - " << doc["message"].get<std::string>() << "\n";
-  t << "samples " << sum["samples"].get<std::uint64_t>() << " (" << std::setprecision(0)
-    << sum["evaluations_per_second"].get<double>() << "/s), accepted " << sum["accepted"].get<std::uint64_t>()
-    << ", stopped by " << sum["stop_reason"].get<std::string>() << ", seed " << sum["seed"].get<std::uint64_t>()
-    << ", " << sum["threads"].get<int>() << " thread(s), " << std::setprecision(2)
-    << sum["timings_s"]["total"].get<double>() << " s\n";
-  t << "rejections:";
-  for (const auto& [k, v] : sum["rejections"].items()) t << " " << k << "=" << v.get<std::uint64_t>();
-  t << "\n\n";
-  t << " rank     score      Q_S      Q_F      Q_U    FC  contacts  approach            wrist position [m]\n";
-  for (const auto& g : doc["grasps"]) {
-    const auto& m = g["measures"];
-    const auto& p = g["wrist_pose"]["position"];
-    t << std::setw(5) << g["rank"].get<int>() << std::setprecision(4) << std::setw(10) << g["score"].get<double>()
-      << std::setw(9) << m["Q_S"]["value"].get<double>() << std::setw(9) << m["Q_F"]["value"].get<double>()
-      << std::setw(9) << m["Q_U"]["value"].get<double>() << std::setw(6)
-      << (g["force_closure"].get<bool>() ? "yes" : "no") << std::setw(10) << g["hand_contacts"].size() << "  "
-      << std::left << std::setw(18) << g["approach"]["status"].get<std::string>() << std::right
-      << std::setprecision(3) << "  (" << p[0].get<double>() << ", " << p[1].get<double>() << ", "
-      << p[2].get<double>() << ")\n";
-    if (m.contains("PGR")) t << "        PCR " << m["PCR"]["value"].get<double>() << "  PGR " << m["PGR"]["value"].get<double>() << "\n";
-  }
-  if (doc["grasps"].empty()) t << "  (none)\n";
-  t << "\nQ in N (moments divided by the torque radius); contacts on the object surface, inward normals.\n";
-  return t.str();
-}
 
 }  // namespace
 
@@ -386,22 +111,22 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       ->required();
   cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--objective", a->objective, "qu (default), qf, qs, pcr, pgr or fc_pgr (force closure, then PGR)")
+  cmd->add_option("--objective", a->request.objective, "qu (default), qf, qs, pcr, pgr or fc_pgr (force closure, then PGR)")
       ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr"}));
-  cmd->add_option("--grasps", a->grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
-  cmd->add_option("--time", a->time, "Time budget [s]")->check(CLI::PositiveNumber);
-  cmd->add_option("--samples", a->samples, "Sample budget")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", a->seed, "Seed (same seed, same output, whatever --threads)");
-  cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--grasps", a->request.grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
+  cmd->add_option("--time", a->request.time, "Time budget [s]")->check(CLI::PositiveNumber);
+  cmd->add_option("--samples", a->request.samples, "Sample budget")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", a->request.seed, "Seed (same seed, same output, whatever --threads)");
+  cmd->add_option("--threads", a->request.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", a->out, "Write the JSON result to this file (atomically) as well");
   cmd->add_option("--scene", a->scene, "Also write the grasps as a glTF scene (FILE.glb) or viewer page (FILE.html)");
-  cmd->add_option("--friction", a->friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--table-height", a->table_height, "The object rests on a table top at this height [m]");
+  cmd->add_option("--friction", a->request.friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--table-height", a->request.table_height, "The object rests on a table top at this height [m]");
   cmd->add_flag("--no-table", a->no_table, "No table: the object floats at the origin");
   cmd->add_flag("--no-refine", a->no_refine, "Skip the NLopt refinement");
   cmd->add_flag("--no-approach", a->no_approach, "Skip the OMPL approach check");
-  cmd->add_option("--preshape", a->preshape, "auto (synergies if the hand has them), actuators, or a synergy basis");
-  cmd->add_option("--synergies", a->synergies, "Synergies of a synergy pre-shape (nz; 0 = min(2, basis columns))")
+  cmd->add_option("--preshape", a->request.preshape, "auto (synergies if the hand has them), actuators, or a synergy basis");
+  cmd->add_option("--synergies", a->request.synergies, "Synergies of a synergy pre-shape (nz; 0 = min(2, basis columns))")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
   AddPackagePathOption(*cmd, &a->package_path);
@@ -417,25 +142,12 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       const std::optional<ToolFrame> tool =
           a->tcp.empty() ? std::nullopt : std::optional<ToolFrame>(ParseToolFrame(hand, a->tcp));
       const objects::ObjectModel object = LoadPlanObject(a->object, a->object_scale);
-      planner::PlanningScene scene;
-      if (a->no_table) {
-        scene.X_WO = Eigen::Isometry3d::Identity();
-      } else {
-        scene = planner::ObjectOnTable(object, a->table_height);
-      }
-      planner::PlannerOptions options;
-      options.objective = planner::ParseObjective(a->objective);
-      options.grasps = a->grasps;
-      options.time_limit = a->time;
-      options.max_samples = a->samples;
-      options.seed = a->seed;
-      options.threads = a->threads;
-      options.scoring.friction = a->friction;
-      options.refinement.enabled = !a->no_refine;
-      options.approach.enabled = !a->no_approach;
-      options.preshape.mode = a->preshape;
-      options.preshape.synergies = a->synergies;
-      options.Validate();
+      PlanRequest request = a->request;
+      request.table = !a->no_table;
+      request.refine = !a->no_refine;
+      request.approach = !a->no_approach;
+      const planner::PlanningScene scene = MakePlanningScene(object, request);
+      const planner::PlannerOptions options = MakePlannerOptions(request);
 
       const bool bar = ctx.err_is_tty && !a->quiet;
       planner::ProgressCallback progress;

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/rank.h"
 #include "commands/rank_output.h"
 #include "commands/rank_records.h"
 #include "graspq/common/error.h"
@@ -52,30 +53,6 @@ constexpr int kExitCompletedWithFailures = 3;
 /// Failures listed in the summary (all are in the records).
 constexpr std::size_t kSummaryFailures = 100;
 
-struct RankArgs {
-  std::string candidates;
-  std::string input_format = "auto";  // auto | json | jsonl
-  std::string defaults_file;
-  std::string measures = "Q_S,Q_F,Q_U,PCR,PGR";
-  std::string sort_by = "Q_F";
-  std::string out_prefix, out_json, out_csv;
-  std::string stream_prefix;
-  std::string scene;  // --scene FILE.glb|FILE.html: the ranked hand-configuration candidates
-  std::string failures_dir;
-  std::string shard = "0/1";
-  std::string on_error = "stop";
-  bool resume = false;
-  bool sort = false;
-  std::size_t sort_chunk = 50000;
-  std::size_t window = 0;
-  std::size_t top_k = 0;  // 0: not given
-  int rows = 20;           // rows shown by --format table
-  int threads = 0;
-  bool quiet = false;
-  OutputFormat format = OutputFormat::kJson;
-  RankScoring scoring;
-  double friction = 0.5;
-};
 
 std::set<std::string> ParseMeasures(const RankArgs& a) {
   std::set<std::string> measures;
@@ -161,6 +138,9 @@ struct RunSummary {
   }
 };
 
+/// The candidates as documents and messages name them.
+std::string SourceName(const RankArgs& a) { return a.source_name.empty() ? a.candidates : a.source_name; }
+
 std::string DefaultFailuresDir(const RankArgs& a) {
   if (!a.failures_dir.empty()) return a.failures_dir;
   if (!a.stream_prefix.empty()) return a.stream_prefix + ".failures";
@@ -180,7 +160,7 @@ json RankedDocument(const RankArgs& a, const std::vector<std::string>& columns, 
     list.push_back(std::move(item));
   }
   json doc = {{"graspq", {{"version", kVersion}, {"command", "rank"}}},
-              {"source", a.candidates},
+              {"source", SourceName(a)},
               {"sort_by", a.sort_by},
               {"order", "decreasing " + a.sort_by + "; ties by input index; candidates without it last"},
               {"measures", columns},
@@ -200,7 +180,7 @@ json RankedDocument(const RankArgs& a, const std::vector<std::string>& columns, 
 std::string RankedTable(const RankArgs& a, const std::vector<std::string>& columns, const json& doc) {
   std::ostringstream t;
   const json& list = doc["candidates"];
-  t << "graspq rank  " << a.candidates << ": " << doc["summary"]["scored"].get<std::size_t>() << " candidates, sorted by "
+  t << "graspq rank  " << SourceName(a) << ": " << doc["summary"]["scored"].get<std::size_t>() << " candidates, sorted by "
     << a.sort_by << "\n\n";
   t << std::left << std::setw(6) << "rank" << std::setw(8) << "index" << std::setw(16) << "id" << std::setw(10)
     << "kind" << std::setw(20) << "status";
@@ -258,7 +238,7 @@ int RunSort(const RankArgs& a, const CommandContext& ctx) {
   const auto t0 = Clock::now();
   const auto stats = SortScoredStream(a.candidates, a.sort_by, jsonl, csv, so);
   const json out = {{"graspq", {{"version", kVersion}, {"command", "rank --sort"}}},
-                    {"source", a.candidates},
+                    {"source", SourceName(a)},
                     {"sort_by", a.sort_by},
                     {"records", stats.lines},
                     {"temporary_runs", stats.runs},
@@ -268,6 +248,8 @@ int RunSort(const RankArgs& a, const CommandContext& ctx) {
   *ctx.out << out.dump(2) << "\n";
   return 0;
 }
+
+}  // namespace
 
 int RunRank(const RankArgs& a, const CommandContext& ctx) {
   RankArgs args = a;
@@ -291,7 +273,7 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
   std::optional<StdinCopy> stdin_copy;
   if (a.candidates == "-") stdin_copy.emplace();
   const std::string input = stdin_copy ? stdin_copy->path() : a.candidates;
-  const std::string display = stdin_copy ? "<stdin>" : a.candidates;
+  const std::string display = !a.source_name.empty() ? a.source_name : stdin_copy ? "<stdin>" : a.candidates;
   for (const std::string& out : {json_path, csv_path, jsonl_path, stream_csv}) {
     std::error_code ec;
     GRASPQ_THROW_UNLESS(out.empty() || !std::filesystem::equivalent(out, input, ec), "output file '", out,
@@ -300,8 +282,9 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
   const CandidatesFormat format = a.input_format == "jsonl"  ? CandidatesFormat::kJsonLines
                                   : a.input_format == "json" ? CandidatesFormat::kDocument
                                                              : GuessCandidatesFormat(a.candidates);
-  const std::filesystem::path base =
-      stdin_copy ? std::filesystem::current_path() : std::filesystem::absolute(a.candidates).parent_path();
+  const std::filesystem::path base = !a.base_dir.empty() ? std::filesystem::absolute(a.base_dir)
+                                     : stdin_copy       ? std::filesystem::current_path()
+                                                        : std::filesystem::absolute(a.candidates).parent_path();
   CandidateSettings cs;
   cs.friction = a.friction;
   cs.robustness = a.scoring.robustness;
@@ -318,7 +301,7 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
       if (shard.Contains(c->index)) ++sum.in_shard;
     }
   }
-  const json header = {{"version", kVersion},   {"source", a.candidates},  {"measures", columns},
+  const json header = {{"version", kVersion},   {"source", SourceName(a)},  {"measures", columns},
                        {"sort_by", a.sort_by},  {"shard", shard.ToString()}, {"options", OptionsJson(a)},
                        {"conventions", Conventions()}};
   ResumeState resume;
@@ -430,7 +413,7 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
     }
   } else {
     doc = {{"graspq", {{"version", kVersion}, {"command", "rank"}}},
-           {"source", a.candidates},
+           {"source", SourceName(a)},
            {"stream", {{"jsonl", jsonl_path}, {"csv", stream_csv}}},
            {"shard", shard.ToString()},
            {"threads", threads},
@@ -447,8 +430,6 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
   if (!a.quiet && (sum.failures_total > 0 || !ranked) && a.format == OutputFormat::kJson) *ctx.err << SummaryText(summary);
   return sum.failures_total > 0 ? kExitCompletedWithFailures : 0;
 }
-
-}  // namespace
 
 void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
   auto* cmd = app.add_subcommand(

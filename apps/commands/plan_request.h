@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// The user-facing options of a planning run (`graspq plan`'s flags, `graspq.plan`'s keyword arguments) and
+/// their translation into planner::PlannerOptions and the planning scene, in one place so that the CLI and
+/// the Python package plan with the same defaults and record the same options.
+
+#include <cstdint>
+#include <string>
+
+#include "graspq/objects/object_model.h"
+#include "graspq/planner/planner.h"
+
+namespace graspq::app {
+
+/// One planning request; defaults are `graspq plan`'s.
+struct PlanRequest {
+  std::string objective = "qu";  ///< qu, qf, qs, pcr, pgr or fc_pgr (planner::ParseObjective)
+  int grasps = 5;                ///< distinct grasps to return
+  double time = 30.0;            ///< time budget [s]
+  int samples = 2000;            ///< sample budget
+  std::uint64_t seed = 1;
+  int threads = 0;               ///< 0: all cores
+  double friction = 0.5;         ///< friction coefficient of every contact
+  bool table = true;             ///< the object rests on a table top (else it floats at the origin)
+  double table_height = 0.0;     ///< table top height [m]
+  bool refine = true;            ///< NLopt refinement
+  bool approach = true;          ///< OMPL approach check
+  std::string preshape = "auto"; ///< auto, actuators, or a synergy basis name
+  int synergies = 0;             ///< nz of a synergy pre-shape (0: min(2, basis columns))
+};
+
+/// The planner options of a request, validated (throws InputError naming the option).
+planner::PlannerOptions MakePlannerOptions(const PlanRequest& request);
+
+/// The scene of a request: the object on a table at `table_height`, or at the origin without a table.
+planner::PlanningScene MakePlanningScene(const objects::ObjectModel& object, const PlanRequest& request);
+
+}  // namespace graspq::app

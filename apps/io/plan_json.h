@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// The JSON document of `graspq plan` (docs/planner.md, "Output"): the problem, the options and conventions
+/// the grasps were computed with, every planned grasp (wrist pose, joints, contacts, measures, approach, and
+/// the scoreable grasp that `graspq score` re-scores identically) and the run's summary; and its table form.
+/// Shared by the CLI (apps/commands/plan.cc) and the Python package (python/src/planner.cc), so that both
+/// write the same document.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "graspq/kinematics/hand_model.h"
+#include "graspq/objects/object_model.h"
+#include "graspq/planner/planner.h"
+
+namespace graspq::app {
+
+/// What a plan document is built from (references: the caller keeps them alive).
+struct PlanJsonInput {
+  const kinematics::HandModel& hand;
+  const objects::ObjectModel& object;
+  const planner::PlanningScene& scene;
+  const planner::PlannerOptions& options;
+  const planner::PlanResult& result;
+  std::string hand_arg;    ///< the hand as the user named it (URDF path), recorded in problem.hand.urdf
+  std::string object_arg;  ///< the object as the user named it (file or generated spec)
+};
+
+/// The grasp document that `graspq score` reads (docs/formats/grasp.md) for one planned grasp model: the
+/// contact set with its conventions and actuation, the hand Jacobian and the robustness fields with the PGR
+/// budget the planner used.
+nlohmann::json ScoreableGraspJson(const planner::GraspModel& model, const planner::ScoringOptions& scoring);
+
+/// The whole `graspq plan` JSON document (without the pose conventions, which AddPoseConventions adds).
+nlohmann::json PlanResultToJson(const PlanJsonInput& input);
+
+/// `graspq plan --format table`: a summary and one row per grasp, from the JSON document.
+std::string PlanResultTable(const nlohmann::json& doc);
+
+}  // namespace graspq::app
