@@ -24,12 +24,16 @@ pybind11_add_module(graspq_python MODULE NO_EXTRAS
   src/io.cc
   src/kinematics.cc
   src/objects.cc
+  src/planner.cc
+  src/rank.cc
 )
 set_target_properties(graspq_python PROPERTIES
   OUTPUT_NAME _graspq
   LIBRARY_OUTPUT_DIRECTORY "${GRASPQ_PYTHON_BUILD_DIR}/graspq")
 target_include_directories(graspq_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(graspq_python PRIVATE graspq::quality graspq::kinematics graspq::objects graspq_app_io)
+# graspq_app: the CLI's plan request and plan document (apps/commands/plan_request.h, apps/io/plan_json.h) and
+# `graspq rank` (apps/commands/rank.h), so graspq.plan / graspq.rank write the CLI's documents.
+target_link_libraries(graspq_python PRIVATE graspq::quality graspq::kinematics graspq::objects graspq_app_io graspq_app)
 graspq_warnings(graspq_python)
 
 foreach(f ${GRASPQ_PYTHON_PACKAGE_FILES})

@@ -10,9 +10,11 @@ internal invariant raises :class:`InternalError` (a ``RuntimeError``).
 """
 
 from . import _graspq
-from ._graspq import Grasp, Hand, InputError, InternalError, Object
+from ._graspq import (Grasp, Hand, InputError, InternalError, Object, PlannedGrasp, PlanResult, RankResult,
+                      plan, rank)
 from . import quality
 
 __version__ = _graspq.__version__
 
-__all__ = ["Grasp", "Hand", "Object", "InputError", "InternalError", "quality", "__version__"]
+__all__ = ["Grasp", "Hand", "Object", "InputError", "InternalError", "PlannedGrasp", "PlanResult", "RankResult",
+           "plan", "rank", "quality", "__version__"]

@@ -1,5 +1,6 @@
 # Type stubs of the graspq package (shipped with it). SI units; world frame unless stated
 # (Object queries are in the object frame O).
+import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -129,3 +130,72 @@ class Object:
     def closest_point(self, points_O: ArrayLike) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def signed_distance(self, points_O: ArrayLike) -> np.ndarray: ...
     def sample_surface(self, n: int, seed: int) -> Tuple[np.ndarray, np.ndarray]: ...
+
+class PlannedGrasp:
+    @property
+    def rank(self) -> int: ...
+    @property
+    def score(self) -> float: ...
+    @property
+    def force_closure(self) -> bool: ...
+    @property
+    def refined(self) -> bool: ...
+    @property
+    def wrist_pose(self) -> np.ndarray: ...  # (4, 4) X_WH
+    @property
+    def pregrasp_pose(self) -> np.ndarray: ...  # (4, 4)
+    @property
+    def q(self) -> np.ndarray: ...  # (nq,) [rad | m]
+    @property
+    def q_preshape(self) -> np.ndarray: ...  # (nq,)
+    @property
+    def activation(self) -> np.ndarray: ...
+    @property
+    def contact_points(self) -> np.ndarray: ...  # (n, 3) world [m]
+    @property
+    def contact_normals(self) -> np.ndarray: ...  # (n, 3) world, inward
+    @property
+    def contact_links(self) -> List[str]: ...
+    @property
+    def measures(self) -> Dict[str, Any]: ...
+    @property
+    def grasp(self) -> Grasp: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class PlanResult:
+    @property
+    def status(self) -> str: ...  # success | partial | no_grasp_found
+    @property
+    def message(self) -> str: ...
+    @property
+    def grasps(self) -> List[PlannedGrasp]: ...
+    @property
+    def summary(self) -> Dict[str, Any]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_json(self) -> str: ...
+    def write_scene(self, path: str) -> None: ...  # path.glb or path.html
+
+def plan(hand: Hand, object: Object, *, objective: str = "qu", grasps: int = 5, time: float = 30.0,
+         samples: int = 2000, seed: int = 1, threads: int = 0, friction: float = 0.5, table: bool = True,
+         table_height: float = 0.0, refine: bool = True, approach: bool = True, preshape: str = "auto",
+         synergies: int = 0) -> PlanResult: ...
+
+class RankResult:
+    @property
+    def exit_code(self) -> int: ...  # 0, or 3 = completed with failures
+    @property
+    def completed_with_failures(self) -> bool: ...
+    @property
+    def document(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def summary_text(self) -> str: ...
+    def to_json(self) -> str: ...
+
+def rank(candidates: Union[str, "os.PathLike[str]", List[Dict[str, Any]], Dict[str, Any]], *,
+         measures: str = "Q_S,Q_F,Q_U,PCR,PGR", sort_by: str = "Q_F", top: Optional[int] = None,
+         threads: int = 0, friction: float = 0.5, defaults: Optional[str] = None, on_error: str = "stop",
+         failures_dir: Optional[str] = None, out: Optional[str] = None, stream: Optional[str] = None,
+         shard: str = "0/1", cone: Optional[str] = None, edges: int = 0, force_bound: Optional[str] = None,
+         tolerance: Optional[float] = None, max_queries: int = 20000, pcr_method: Optional[str] = None,
+         pgr_max_evaluations: Optional[int] = None, no_pgr: bool = False,
+         input_format: str = "auto") -> RankResult: ...

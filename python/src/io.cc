@@ -16,7 +16,9 @@ namespace {
 
 using nlohmann::json;
 
-PyGrasp FromDocument(const json& doc, const std::string& source) {
+}  // namespace
+
+PyGrasp GraspFromDocument(const json& doc, const std::string& source) {
   PyGrasp g;
   app::GraspParseOptions options;
   options.extra_fields = app::RobustnessFieldNames();
@@ -25,6 +27,8 @@ PyGrasp FromDocument(const json& doc, const std::string& source) {
   g.source = source;
   return g;
 }
+
+namespace {
 
 /// JSON text or a dict / list.
 json ToJsonDocument(py::handle obj, const std::string& source) {
@@ -90,12 +94,12 @@ json Score(const PyGrasp& g, py::object tolerance, int max_queries, const std::s
 void BindIo(py::module_& m) {
   auto grasp = py::reinterpret_borrow<py::class_<PyGrasp>>(m.attr("Grasp"));
   grasp
-      .def_static("from_json", [](py::object doc, const std::string& source) { return FromDocument(ToJsonDocument(doc, source), source); },
+      .def_static("from_json", [](py::object doc, const std::string& source) { return GraspFromDocument(ToJsonDocument(doc, source), source); },
                   py::arg("doc"), py::arg("source") = "<python>",
                   "Reads a grasp in the CLI's grasp JSON format (docs/formats/grasp.md): JSON text (str) or a "
                   "dict. Lengths in the file's length_unit are converted to m. Raises ValueError with the "
                   "CLI's message (starting with `source`) for any invalid field.")
-      .def_static("load", [](const std::string& path) { return FromDocument(app::ParseJsonText(app::ReadFileOrStdin(path), path), path); },
+      .def_static("load", [](const std::string& path) { return GraspFromDocument(app::ParseJsonText(app::ReadFileOrStdin(path), path), path); },
                   py::arg("path"), "Reads a grasp JSON file (as `graspq score FILE` does).")
       .def("to_dict", [](const PyGrasp& g) { return JsonToPython(GraspDocument(g)); },
            "The grasp in the CLI's grasp JSON format (SI units), as a dict; Grasp.from_json(g.to_dict()) "

@@ -19,11 +19,6 @@ namespace {
 
 using kinematics::HandModel;
 
-/// The Python Hand: an immutable model shared by copies (the planner binding takes it as is).
-struct PyHand {
-  std::shared_ptr<const HandModel> model;
-};
-
 Eigen::Isometry3d ToPose(py::handle obj, const char* name) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (obj.is_none()) return X;
@@ -70,7 +65,7 @@ void BindKinematics(py::module_& m) {
              kinematics::LoadOptions o;
              if (!sidecar.is_none()) o.sidecar_path = sidecar.cast<std::string>();
              py::gil_scoped_release release;
-             return PyHand{std::make_shared<const HandModel>(kinematics::LoadHand(urdf, o))};
+             return PyHand{std::make_shared<const HandModel>(kinematics::LoadHand(urdf, o)), urdf};
            }, py::arg("urdf"), py::arg("sidecar") = py::none(),
            "Loads a URDF and its actuation sidecar (default: <stem>.actuation.yaml/json beside it). "
            "Raises ValueError naming the file and element for invalid input.")

@@ -26,4 +26,6 @@ PYBIND11_MODULE(_graspq, m) {
   graspq::python::BindIo(m);
   graspq::python::BindKinematics(m);
   graspq::python::BindObjects(m);
+  graspq::python::BindPlanner(m);
+  graspq::python::BindRank(m);
 }

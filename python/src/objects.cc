@@ -14,10 +14,6 @@ namespace {
 
 using objects::ObjectModel;
 
-struct PyObject {
-  std::shared_ptr<const ObjectModel> model;
-};
-
 }  // namespace
 
 void BindObjects(py::module_& m) {
@@ -33,7 +29,7 @@ void BindObjects(py::module_& m) {
              o.mass.mass = mass;
              o.Validate();
              py::gil_scoped_release release;
-             return PyObject{std::make_shared<const ObjectModel>(objects::LoadObject(path, o))};
+             return PyObject{std::make_shared<const ObjectModel>(objects::LoadObject(path, o)), path};
            }, py::arg("path"), py::kw_only(), py::arg("scale") = 1.0, py::arg("repair") = true,
            py::arg("check_self_intersections") = true, py::arg("allow_self_intersections") = false,
            py::arg("density") = 1000.0, py::arg("mass") = 0.0,

@@ -9,6 +9,7 @@ set(GRASPQ_PYTEST_FILES
   test_memory.py
   test_install.py
   test_stubs.py
+  test_plan_rank.py
 )
 foreach(f ${GRASPQ_PYTEST_FILES})
   get_filename_component(stem ${f} NAME_WE)
