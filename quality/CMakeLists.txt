@@ -15,6 +15,7 @@ graspq_add_library(quality
     src/support.cc
     src/epsilon.cc
     src/explicit_epsilon.cc
+    src/uncertainty.cc
     src/realizable_forces.cc
     src/svd6.cc
     src/force_limits.cc

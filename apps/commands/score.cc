@@ -18,6 +18,7 @@
 #include "graspq/quality/wrench_space.h"
 #include "io/grasp_json.h"
 #include "io/robustness_json.h"
+#include "io/uncertainty_json.h"
 #include "io/output.h"
 
 namespace graspq::app {
@@ -49,7 +50,8 @@ void ApplyOverrides(const ScoreArgs& a, quality::Grasp* g) {
 
 /// Q_ε of GWS_S, GWS_F and (with an actuation matrix) GWS_U, by support-function queries; with
 /// --explicit also the explicit reference method where it fits in memory.
-void AddEpsilonMeasures(const ParsedGrasp& parsed, const ScoreArgs& a, json* measures) {
+void AddEpsilonMeasures(const ParsedGrasp& parsed, const std::optional<UncertaintySpec>& uncertainty,
+                        const ScoreArgs& a, json* measures) {
   quality::EpsilonOptions options;
   if (a.tolerance >= 0.0) options.relative_tolerance = a.tolerance;
   options.max_support_queries = a.max_queries;
@@ -73,6 +75,12 @@ void AddEpsilonMeasures(const ParsedGrasp& parsed, const ScoreArgs& a, json* mea
         m["explicit"] = QualityResultToJson(quality::ComputeEpsilonExplicit(model));
       }
     }
+    if (uncertainty) {  // the worst case over the document's contact uncertainty (apps/io/uncertainty_json.h)
+      quality::WorstCaseOptions wo = uncertainty->options;
+      wo.epsilon = options;
+      m["worst_case"] = WorstCaseToJson(
+          quality::ComputeWorstCaseEpsilon(parsed.grasp, space, uncertainty->contacts, wo), wo);
+    }
     (*measures)[quality::MeasureName(space)] = m;
   }
 }
@@ -80,10 +88,9 @@ void AddEpsilonMeasures(const ParsedGrasp& parsed, const ScoreArgs& a, json* mea
 /// The "measures" object: every measure that applies to the grasp. Each measure family adds its
 /// entries here (robustness measures: parse `doc` with apps/io/robustness_json.h and add "PCR",
 /// "PGR").
-json BuildMeasures(const ParsedGrasp& parsed, const json& /*doc*/, const std::string& /*source*/,
-                   const ScoreArgs& a) {
+json BuildMeasures(const ParsedGrasp& parsed, const json& doc, const std::string& source, const ScoreArgs& a) {
   json measures = json::object();
-  AddEpsilonMeasures(parsed, a, &measures);
+  AddEpsilonMeasures(parsed, ParseUncertainty(doc, source, parsed.length_to_m), a, &measures);
   return measures;
 }
 

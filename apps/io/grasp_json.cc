@@ -208,14 +208,16 @@ const std::vector<std::string>& GraspFieldNames() {
                                                "force_limits",
                                                "actuator_transmission",
                                                "actuator_effort_limits",
-                                               "actuator_structure"};
+                                               "actuator_structure",
+                                               "uncertainty"};
   return fields;
 }
 
 const std::vector<std::string>& ContactFieldNames() {
   static const std::vector<std::string> fields{"position",           "normal",    "tangent",
                                                "friction",           "max_force", "model",
-                                               "torsional_friction", "finger",    "link"};
+                                               "torsional_friction", "finger",    "link",
+                                               "uncertainty"};
   return fields;
 }
 

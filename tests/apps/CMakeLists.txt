@@ -26,6 +26,13 @@ graspq_add_test(score_cli_tests
   LIBS graspq_app)
 add_dependencies(score_cli_tests graspq_cli)
 
+# `graspq score` with contact uncertainty (worst-case Q_ε, ICR radius).
+graspq_add_test(uncertainty_cli_tests
+  SOURCES
+    uncertainty_cli_test.cc
+  LIBS graspq_app)
+add_dependencies(uncertainty_cli_tests graspq_cli)
+
 # `graspq plan` (planner issue): its own target, like the hand and object commands.
 graspq_add_test(plan_cli_tests
   SOURCES

@@ -1,0 +1,99 @@
+#pragma once
+/// \file
+/// Q_ε under contact uncertainty (the paper's Sec. VI future work; docs/measures.md, "Quality under
+/// uncertainty"): a certified lower bound on the worst Q_ε over every grasp whose contacts lie within r_j
+/// of their nominal points and whose contact frames are turned by at most θ_j (the friction cone and force
+/// bound travel with the normal), an upper bound on that worst case from explicit perturbed grasps, and
+/// the independent-contact-region radius: the largest uniform r for which the certified worst case stays
+/// above a threshold (force closure by default).
+///
+/// The reference point c and torque radius ρ are those of the nominal grasp and held fixed (the object
+/// does not move with the contacts); the force bounds f_max,j and the actuation matrix are held fixed.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "graspq/quality/epsilon.h"
+#include "graspq/quality/grasp.h"
+#include "graspq/quality/wrench_space.h"
+
+namespace graspq::quality {
+
+/// How far one contact may be from its nominal placement.
+struct ContactUncertainty {
+  double position = 0.0;      ///< r ≥ 0 [m]: the contact point is anywhere within r of the nominal one.
+  double normal_angle = 0.0;  ///< θ ∈ [0, π/2) [rad]: the contact frame is turned by at most θ.
+  /// Throws InputError naming "contact <index>: uncertainty.position" / ".normal_angle" and the value.
+  void Validate(int index) const;
+};
+
+/// Options of ComputeWorstCaseEpsilon.
+struct WorstCaseOptions {
+  EpsilonOptions epsilon;     ///< For the nominal grasp and every perturbed grasp.
+  int samples = 32;           ///< Perturbed grasps for the upper bound (extreme points of the set); ≥ 0.
+  std::uint64_t seed = 1;     ///< Seed of the sampled perturbations (deterministic given the seed).
+  bool icr = false;           ///< Also compute the independent-contact-region radius.
+  double icr_threshold = 0.0; ///< The ICR keeps the certified worst-case Q above this [N] (≥ 0).
+  /// Throws InputError naming the field if an option is out of range.
+  void Validate() const;
+};
+
+/// What the worst case is known to be.
+enum class WorstCaseStatus {
+  kCertified,        ///< Every grasp of the set is force closure with Q ≥ lower > 0.
+  /// The certified bound is ≤ 0 (the set is too large for it to prove anything) and no sampled grasp
+  /// lost force closure: 0 ≤ worst Q ≤ upper.
+  kVacuous,
+  kNotRobust,        ///< A sampled grasp of the set is not force closure: the worst Q is 0 (witness kept).
+  kNotForceClosure,  ///< The nominal grasp is not force closure (or degenerate): worst Q = 0.
+  kUndecided,        ///< The nominal Q_ε is undecided (exact cones at the boundary): 0 ≤ worst Q ≤ upper.
+};
+
+/// "certified" / "vacuous" / "not_robust" / "not_force_closure" / "undecided".
+const char* ToString(WorstCaseStatus status);
+
+/// Result of ComputeWorstCaseEpsilon. Wrench quantities in N (moments divided by ρ).
+struct WorstCaseResult {
+  WrenchSpace space = WrenchSpace::kF;
+  WorstCaseStatus status = WorstCaseStatus::kNotForceClosure;
+  double lower = 0.0;  ///< Certified: every grasp of the set has Q_ε ≥ lower (0 unless kCertified).
+  double upper = 0.0;  ///< min over the nominal and the sampled grasps of their certified upper bounds.
+  /// Δ: the bound on how far any support value of the GWS can move within the set (lower = L_nominal − Δ).
+  double support_shift = 0.0;
+  EpsilonResult nominal;             ///< Q_ε of the nominal grasp.
+  int samples = 0;                   ///< Perturbed grasps evaluated.
+  int worst_sample = -1;             ///< The sample that gave `upper` (-1: the nominal grasp).
+  /// kNotRobust: the contact points and inward normals of the witness grasp (world, SI).
+  std::vector<Contact> witness;
+  std::optional<double> icr_radius;  ///< WorstCaseOptions::icr: the largest uniform r [m] (0: none).
+  std::vector<ContactUncertainty> uncertainty;  ///< The set, one per contact.
+  WrenchConventions conventions;     ///< Of the nominal grasp (held fixed over the set).
+};
+
+/// δ_j for every contact of `model`: a bound [N] on how far any point of contact j's wrench set W_j can
+/// move when the contact moves within its uncertainty (Hausdorff distance between W_j and any perturbed
+/// W'_j). docs/measures.md derives it: δ_j = F̄_j·√((2 sin(θ_j/2))² + ((r_j + ‖p_j − c‖·2 sin(θ_j/2))/ρ)²)
+/// + γ_j F̄_j·2 sin(θ_j/2)/ρ with F̄_j the largest ‖f‖ of the contact's force set.
+std::vector<double> ContactWrenchShifts(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
+                                        const std::vector<ContactUncertainty>& uncertainty);
+
+/// Δ = Σ_groups max_{j ∈ group} w_j δ_j: no support value h(u), ‖u‖ = 1, of the GWS moves by more
+/// within the set. Throws InputError for force_limits statics (not covered yet).
+double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
+                         const std::vector<ContactUncertainty>& uncertainty);
+
+/// `nominal` with contact j moved by dp[j] (world, m) and its frame turned by R[j] (normal R n, tangent R t1),
+/// the reference point and torque radius fixed at `conventions`.
+Grasp PerturbGrasp(const Grasp& nominal, const WrenchConventions& conventions,
+                   const std::vector<Eigen::Vector3d>& dp, const std::vector<Eigen::Matrix3d>& R);
+
+/// The worst-case Q_ε of GWS_space over the uncertainty set (one ContactUncertainty per contact).
+/// Throws InputError for invalid input (as ComputeEpsilon, a size mismatch, invalid uncertainty or
+/// options, force_limits statics) and InternalError with the case if a sampled grasp's certified upper
+/// bound falls below the certified worst-case lower bound (a defect, never hidden).
+WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
+                                        const std::vector<ContactUncertainty>& uncertainty,
+                                        const WorstCaseOptions& options = {});
+
+}  // namespace graspq::quality

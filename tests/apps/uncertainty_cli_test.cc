@@ -1,0 +1,114 @@
+// `graspq score` on a grasp file with contact uncertainty: every measure gains a certified worst case
+// (and the ICR radius when asked), the file's length unit is honoured, and bad uncertainty fields exit 2
+// naming the field.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace graspq {
+namespace {
+
+using graspq::testing::RunCli;
+using json = nlohmann::json;
+
+/// Three contacts 120 degrees apart on a circle of radius 50 (length unit `unit`), inward normals.
+json TriangleGrasp(const std::string& unit, double scale) {
+  json contacts = json::array();
+  for (int k = 0; k < 3; ++k) {
+    const double t = 2.0 * M_PI * k / 3.0;
+    contacts.push_back({{"position", {scale * 0.05 * std::cos(t), scale * 0.05 * std::sin(t), 0.0}},
+                        {"normal", {-std::cos(t), -std::sin(t), 0.0}},
+                        {"friction", 0.8},
+                        {"max_force", 10.0}});
+  }
+  return {{"length_unit", unit},
+          {"contacts", contacts},
+          {"reference_point", {0, 0, 0}},
+          {"torque_radius", scale * 0.05},
+          {"cone", {{"model", "linear"}, {"edges", 4}}},
+          {"actuation", {{1, 1, 0}, {0, 0, 1}}}};
+}
+
+TEST(UncertaintyCli, EveryMeasureGetsACertifiedWorstCaseAndTheIcrRadius) {
+  json g = TriangleGrasp("m", 1.0);
+  g["uncertainty"] = {{"position", 0.001}, {"normal_angle", 0.02}, {"samples", 16}, {"icr", true}};
+  g["contacts"][2]["uncertainty"] = {{"position", 0.002}};
+  const auto r = RunCli("score -", g.dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  for (const char* q : {"Q_S", "Q_U", "Q_F"}) {
+    const json& m = doc["measures"][q];
+    ASSERT_TRUE(m.contains("worst_case")) << q;
+    const json& w = m["worst_case"];
+    EXPECT_EQ(w["status"], "certified") << q;
+    EXPECT_GT(w["lower"].get<double>(), 0.0) << q;
+    EXPECT_LT(w["lower"].get<double>(), m["lower"].get<double>()) << q;
+    EXPECT_NEAR(w["lower"].get<double>(), m["lower"].get<double>() - w["support_shift"].get<double>(),
+                1e-9 * m["lower"].get<double>()) << q;
+    EXPECT_LE(w["upper"].get<double>(), m["upper"].get<double>()) << q;
+    EXPECT_EQ(w["samples"], 16);
+    EXPECT_EQ(w["uncertainty"]["position_m"], json({0.001, 0.001, 0.002}));
+    EXPECT_GT(w["icr_radius_m"].get<double>(), 0.0) << q;
+  }
+  // GWS_S ⊆ GWS_U ⊆ GWS_F and Δ_S ≤ Δ_U ≤ Δ_F: the worst cases keep no order in general, but the shifts do.
+  EXPECT_LE(doc["measures"]["Q_S"]["worst_case"]["support_shift"].get<double>(),
+            doc["measures"]["Q_F"]["worst_case"]["support_shift"].get<double>());
+}
+
+TEST(UncertaintyCli, LengthUnitOfTheFileAppliesToThePositionRadius) {
+  json m = TriangleGrasp("m", 1.0);
+  m["uncertainty"] = {{"position", 0.001}, {"samples", 0}};
+  json mm = TriangleGrasp("mm", 1000.0);
+  mm["uncertainty"] = {{"position", 1.0}, {"samples", 0}};
+  const auto a = RunCli("score -", m.dump());
+  const auto b = RunCli("score -", mm.dump());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const json wa = json::parse(a.out)["measures"]["Q_F"]["worst_case"];
+  const json wb = json::parse(b.out)["measures"]["Q_F"]["worst_case"];
+  EXPECT_NEAR(wa["lower"].get<double>(), wb["lower"].get<double>(), 1e-9 * wa["lower"].get<double>());
+  EXPECT_EQ(wb["uncertainty"]["position_m"][0], 0.001);
+}
+
+TEST(UncertaintyCli, BadUncertaintyIsExitTwoNamingTheField) {
+  const auto run = [](const json& unc, int contact = -1) {
+    json g = TriangleGrasp("m", 1.0);
+    if (contact < 0) {
+      g["uncertainty"] = unc;
+    } else {
+      g["contacts"][contact]["uncertainty"] = unc;
+    }
+    return RunCli("score -", g.dump());
+  };
+  const struct {
+    json unc;
+    int contact;
+    const char* message;
+  } cases[] = {
+      {{{"position", -0.001}}, -1, "uncertainty.position: must be a number >= 0"},
+      {{{"normal_angle", 1.6}}, -1, "uncertainty.normal_angle: must be in [0, pi/2)"},
+      {{{"normal_angle", 0.1}, {"radius", 1}}, -1, "uncertainty.radius: unknown field"},
+      {{{"samples", -3}}, -1, "uncertainty.samples"},
+      {{{"icr", "yes"}}, -1, "uncertainty.icr: expected true or false"},
+      {{{"position", "big"}}, 1, "contacts[1].uncertainty.position: expected a number"},
+      {{{"samples", 3}}, 0, "contacts[0].uncertainty.samples: unknown field"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run(c.unc, c.contact);
+    EXPECT_EQ(r.exit_code, 2) << c.message << "\n" << r.out;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+TEST(UncertaintyCli, NoUncertaintyNoWorstCase) {
+  const auto r = RunCli("score -", TriangleGrasp("m", 1.0).dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(json::parse(r.out)["measures"]["Q_F"].contains("worst_case"));
+}
+
+}  // namespace
+}  // namespace graspq
