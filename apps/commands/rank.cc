@@ -66,7 +66,11 @@ std::set<std::string> ParseMeasures(const RankArgs& a) {
   }
   if (a.scoring.robustness.no_pgr) measures.erase("PGR");
   GRASPQ_THROW_UNLESS(!measures.empty(), "--measures: no measure given");
-  GRASPQ_THROW_UNLESS(measures.count(a.sort_by), "--sort-by ", a.sort_by, " must be one of the --measures (",
+  const std::string worst = WorstCaseBase(a.sort_by);
+  const std::string sort_measure = worst.empty() ? a.sort_by : worst;
+  GRASPQ_THROW_UNLESS(worst.empty() || worst.rfind("Q_", 0) == 0, "--sort-by ", a.sort_by,
+                      ": the worst case exists for Q_S, Q_F and Q_U only");
+  GRASPQ_THROW_UNLESS(measures.count(sort_measure), "--sort-by ", a.sort_by, " must be one of the --measures (",
                       a.measures, ")");
   return measures;
 }
@@ -446,7 +450,8 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
       ->check(CLI::IsMember({"auto", "json", "jsonl"}));
   cmd->add_option("--defaults", a->defaults_file, "JSON file with the hand-configuration defaults (JSON Lines input)");
   cmd->add_option("--measures", a->measures, "Comma list of Q_S, Q_F, Q_U, PCR, PGR (default all)");
-  cmd->add_option("--sort-by", a->sort_by, "Measure to rank by, decreasing (default Q_F)");
+  cmd->add_option("--sort-by", a->sort_by, "Measure to rank by, decreasing (default Q_F); Q_S_worst, Q_F_worst, "
+                                           "Q_U_worst: the certified worst case under the candidates' contact uncertainty");
   cmd->add_option("--out", a->out_prefix, "Ranked outputs: write PREFIX.json and PREFIX.csv (atomically); with "
                                           "--sort, PREFIX.jsonl and PREFIX.csv");
   cmd->add_option("--out-json", a->out_json, "Write the ranked list as JSON to this file (--sort: JSON Lines)");

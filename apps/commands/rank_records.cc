@@ -9,6 +9,7 @@
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/wrench_space.h"
 #include "io/grasp_json.h"
+#include "io/uncertainty_json.h"
 
 namespace graspq::app {
 namespace {
@@ -61,11 +62,13 @@ void ScoreContactSet(const Candidate& c, const RankScoring& s, json* item) {
   if (s.tolerance >= 0.0) eo.relative_tolerance = s.tolerance;
   eo.max_support_queries = s.max_queries;
   json measures = json::object();
+  const std::optional<UncertaintySpec> uncertainty = ParseUncertainty(c.doc, c.where, parsed.length_to_m);
   for (quality::WrenchSpace space : {quality::WrenchSpace::kS, quality::WrenchSpace::kF, quality::WrenchSpace::kU}) {
     const std::string name = quality::MeasureName(space);
     if (!s.measures.count(name)) continue;
     if (space == quality::WrenchSpace::kU && !g.actuation) continue;  // not applicable
     measures[name] = EpsilonMeasure(quality::ComputeEpsilon(quality::BuildWrenchSpace(g, space), eo));
+    if (uncertainty) measures[name]["worst_case"] = WorstCaseMeasure(g, space, *uncertainty, eo);
   }
   if (s.measures.count("PCR") || s.measures.count("PGR")) {
     // The same function `graspq score` uses (apps/io/robustness_json.h); PCR is always computed with PGR.
@@ -223,13 +226,30 @@ std::string ReproduceCommand(const Candidate& c, const std::string& reproducer, 
   return cmd;
 }
 
+std::string WorstCaseBase(const std::string& measure) {
+  const std::string suffix = kWorstCaseSuffix;
+  if (measure.size() <= suffix.size() || measure.compare(measure.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return "";
+  }
+  return measure.substr(0, measure.size() - suffix.size());
+}
+
 double RecordScore(const json& record, const std::string& measure) {
   const auto m = record.find("measures");
   if (m == record.end() || !m->is_object()) return std::nan("");
-  const auto it = m->find(measure);
+  // "<Q>_worst": the certified worst case under the candidate's contact uncertainty (its lower bound).
+  const std::string base = WorstCaseBase(measure);
+  const bool worst = !base.empty();
+  const auto it = m->find(worst ? base : measure);
   if (it == m->end() || !it->is_object()) return std::nan("");
-  const auto v = it->find("value");
-  return v != it->end() && v->is_number() ? v->get<double>() : std::nan("");
+  const json* holder = &*it;
+  if (worst) {
+    const auto w = it->find("worst_case");
+    if (w == it->end() || !w->is_object()) return std::nan("");
+    holder = &*w;
+  }
+  const auto v = holder->find(worst ? "lower" : "value");
+  return v != holder->end() && v->is_number() ? v->get<double>() : std::nan("");
 }
 
 std::vector<std::string> RecordCsvHeader(const std::vector<std::string>& columns, bool ranked) {

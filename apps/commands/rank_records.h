@@ -15,6 +15,13 @@
 
 namespace graspq::app {
 
+/// `--sort-by Q_F_worst` (Q_S, Q_U likewise) ranks by the certified worst case under the candidates' contact
+/// uncertainty ("uncertainty" in a contact set, docs/formats/grasp.md); candidates without one sort last.
+inline constexpr const char* kWorstCaseSuffix = "_worst";
+
+/// "Q_F" for "Q_F_worst" (any name ending in kWorstCaseSuffix), "" for any other name.
+std::string WorstCaseBase(const std::string& measure);
+
 /// Measures in output order.
 const std::vector<std::string>& RankMeasureNames();
 

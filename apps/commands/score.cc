@@ -75,12 +75,8 @@ void AddEpsilonMeasures(const ParsedGrasp& parsed, const std::optional<Uncertain
         m["explicit"] = QualityResultToJson(quality::ComputeEpsilonExplicit(model));
       }
     }
-    if (uncertainty) {  // the worst case over the document's contact uncertainty (apps/io/uncertainty_json.h)
-      quality::WorstCaseOptions wo = uncertainty->options;
-      wo.epsilon = options;
-      m["worst_case"] = WorstCaseToJson(
-          quality::ComputeWorstCaseEpsilon(parsed.grasp, space, uncertainty->contacts, wo), wo);
-    }
+    // The worst case over the document's contact uncertainty (apps/io/uncertainty_json.h).
+    if (uncertainty) m["worst_case"] = WorstCaseMeasure(parsed.grasp, space, *uncertainty, options);
     (*measures)[quality::MeasureName(space)] = m;
   }
 }

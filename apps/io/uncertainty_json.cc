@@ -89,6 +89,13 @@ std::optional<UncertaintySpec> ParseUncertainty(const json& doc, const std::stri
   return spec;
 }
 
+json WorstCaseMeasure(const quality::Grasp& grasp, quality::WrenchSpace space, const UncertaintySpec& spec,
+                      const quality::EpsilonOptions& epsilon) {
+  quality::WorstCaseOptions options = spec.options;
+  options.epsilon = epsilon;
+  return WorstCaseToJson(quality::ComputeWorstCaseEpsilon(grasp, space, spec.contacts, options), options);
+}
+
 json WorstCaseToJson(const quality::WorstCaseResult& r, const quality::WorstCaseOptions& options) {
   json positions = json::array();
   json angles = json::array();

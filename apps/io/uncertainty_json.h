@@ -28,6 +28,11 @@ struct UncertaintySpec {
 std::optional<UncertaintySpec> ParseUncertainty(const nlohmann::json& doc, const std::string& source,
                                                 double length_to_m);
 
+/// The "worst_case" object of one measure: ComputeWorstCaseEpsilon of `grasp` over `spec`, with `epsilon`
+/// for the nominal and the sampled grasps (the same call in `graspq score` and `graspq rank`).
+nlohmann::json WorstCaseMeasure(const quality::Grasp& grasp, quality::WrenchSpace space, const UncertaintySpec& spec,
+                                const quality::EpsilonOptions& epsilon);
+
 /// {"status", "lower", "upper", "support_shift", "samples", "worst_sample", "icr_radius_m" (if computed),
 /// "witness" (kNotRobust), "uncertainty": {"position_m": [...], "normal_angle_rad": [...]}, "seed"}.
 nlohmann::json WorstCaseToJson(const quality::WorstCaseResult& result, const quality::WorstCaseOptions& options);

@@ -104,6 +104,34 @@ TEST(UncertaintyCli, BadUncertaintyIsExitTwoNamingTheField) {
   }
 }
 
+TEST(UncertaintyCli, RankSortsByTheWorstCaseAndEqualsScore) {
+  // Two candidates: a wide grasp with a large uncertainty and a narrower one with none. By Q_F the first is
+  // better (bigger), by the certified worst case the second.
+  json wide = TriangleGrasp("m", 1.0);
+  wide["uncertainty"] = {{"position", 0.004}, {"normal_angle", 0.05}, {"samples", 4}};
+  json sure = TriangleGrasp("m", 1.0);
+  for (auto& c : sure["contacts"]) c["max_force"] = 6.0;
+  sure["uncertainty"] = {{"position", 0.0}, {"samples", 0}};
+  const json candidates = {{"candidates", {{{"id", "wide"}, {"grasp", wide}}, {{"id", "sure"}, {"grasp", sure}}}}};
+  const auto by_q = RunCli("rank - --measures Q_F --threads 1", candidates.dump());
+  const auto by_worst = RunCli("rank - --measures Q_F --sort-by Q_F_worst --threads 1", candidates.dump());
+  ASSERT_EQ(by_q.exit_code, 0) << by_q.err;
+  ASSERT_EQ(by_worst.exit_code, 0) << by_worst.err;
+  const json a = json::parse(by_q.out)["candidates"];
+  const json b = json::parse(by_worst.out)["candidates"];
+  EXPECT_EQ(a[0]["id"], "wide");
+  EXPECT_EQ(b[0]["id"], "sure");
+  EXPECT_GT(b[0]["measures"]["Q_F"]["worst_case"]["lower"].get<double>(),
+            b[1]["measures"]["Q_F"]["worst_case"]["lower"].get<double>());
+  // The rank record's worst case is `graspq score`'s.
+  const auto s = RunCli("score -", wide.dump());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(json::parse(s.out)["measures"]["Q_F"]["worst_case"]["lower"], b[1]["measures"]["Q_F"]["worst_case"]["lower"]);
+  const auto bad = RunCli("rank - --measures Q_F --sort-by PCR_worst", candidates.dump());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("the worst case exists for Q_S, Q_F and Q_U only"), std::string::npos) << bad.err;
+}
+
 TEST(UncertaintyCli, NoUncertaintyNoWorstCase) {
   const auto r = RunCli("score -", TriangleGrasp("m", 1.0).dump());
   ASSERT_EQ(r.exit_code, 0) << r.err;
