@@ -216,9 +216,22 @@ const ApproachFrame& PlanningContext::approach_frame() const { return impl_->fra
 double PlanningContext::reach() const { return impl_->reach; }
 
 CandidateEvaluation PlanningContext::Evaluate(const GraspSample& sample, double threshold) const {
-  const Impl& c = *impl_;
   CandidateEvaluation e;
   e.sample = sample;
+  try {
+    EvaluateInto(threshold, &e);
+  } catch (const std::exception& ex) {  // a numerical failure stays local to this candidate
+    e.value = ObjectiveValue{};
+    e.rejection = kRejectNumericalFailure;
+    e.error = ex.what();
+  }
+  return e;
+}
+
+void PlanningContext::EvaluateInto(double threshold, CandidateEvaluation* out) const {
+  const Impl& c = *impl_;
+  CandidateEvaluation& e = *out;
+  const GraspSample sample = e.sample;
   const Eigen::VectorXd q_pre = c.preshape->JointValues(sample.activation);
   if (c.options.retreat_step > 0) {
     // Move back along the approach axis until the hand is free of the object (obstacles: CloseHand rejects).
@@ -255,7 +268,7 @@ CandidateEvaluation PlanningContext::Evaluate(const GraspSample& sample, double 
         e.closing.q = q_pre;
         e.closing.X_WH = sample.X_WH;
         e.rejection = ClosingStatusName(e.closing.status);
-        return e;
+        return;
       }
     }
     e.times.closing += Since(t0);
@@ -266,21 +279,21 @@ CandidateEvaluation PlanningContext::Evaluate(const GraspSample& sample, double 
   if (e.closing.status == ClosingStatus::kPreshapeHitsObject ||
       e.closing.status == ClosingStatus::kPreshapeHitsObstacle) {
     e.rejection = ClosingStatusName(e.closing.status);
-    return e;
+    return;
   }
   if (e.closing.contacts.empty()) {
     e.rejection = "no_contact";
-    return e;
+    return;
   }
   auto t0 = Clock::now();
   e.model = BuildGraspModel(*c.hand, *c.object, c.scene.X_WO, e.closing.X_WH, e.closing.q, e.closing.contacts,
                             *c.preshape, c.options.scoring);
   e.times.kinematics += Since(t0);
   t0 = Clock::now();
+  if (c.options.before_objective) c.options.before_objective(*e.model);
   e.value = EvaluateObjective(*e.model, c.options.objective, c.options.scoring, threshold);
   e.times.quality += Since(t0);
   e.rejection = e.value.rejection;
-  return e;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -293,6 +306,17 @@ struct Entry {
   double score = 0;
   bool refined = false;
 };
+
+/// The failure record of an evaluation that ended in kRejectNumericalFailure.
+CandidateFailure FailureOf(std::uint64_t candidate, const char* phase, const CandidateEvaluation& e) {
+  CandidateFailure f;
+  f.candidate = candidate;
+  f.phase = phase;
+  f.message = e.error;
+  f.sample = e.sample;
+  f.model = e.model;
+  return f;
+}
 
 /// Ranks entries (score desc, index asc) and returns the distinct top-k positions.
 std::vector<std::size_t> DistinctTop(const std::vector<Entry>& pool, std::size_t k, const PlannerOptions& o) {
@@ -386,6 +410,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
       sum.collision_checks += static_cast<std::uint64_t>(e.eval.closing.stats.collision_checks);
       if (!e.eval.rejection.empty()) {
         ++sum.rejections[e.eval.rejection];
+        if (e.eval.rejection == kRejectNumericalFailure) result.failures.push_back(FailureOf(e.index, "sampling", e.eval));
         continue;
       }
       ++sum.accepted;
@@ -449,6 +474,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
     std::vector<std::optional<Entry>> refined(chosen.size());
     std::vector<RefineResult> runs(chosen.size());
     std::vector<PhaseTimes> refine_times(chosen.size());
+    std::vector<std::vector<CandidateFailure>> refine_failures(chosen.size());
     std::atomic<bool> refine_cut{false};
     ParallelFor(chosen.size(), threads, [&](std::size_t i, int) {
       const Entry& base = pool[chosen[i]];
@@ -480,6 +506,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
         CandidateEvaluation e = ctx.Evaluate(Perturb(base.sample, x), 0.0);
         const GraspSample s = e.sample;
         times += e.times;
+        if (e.rejection == kRejectNumericalFailure) refine_failures[i].push_back(FailureOf(base.index, "refinement", e));
         const double v = e.rejection.empty() ? e.value.score : 0.0;
         if (v > best_score) {
           best_score = v;
@@ -499,6 +526,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
       ++sum.refined;
       sum.refine_evaluations += static_cast<std::uint64_t>(runs[i].evaluations);
       sum.times += refine_times[i];
+      for (auto& f : refine_failures[i]) result.failures.push_back(std::move(f));
       if (refined[i]) {
         ++sum.refine_improved;
         pool[chosen[i]] = std::move(*refined[i]);
@@ -512,6 +540,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
   result.grasps.resize(top.size());
   const bool robust = NeedsRobustness(o.objective);
   const auto t_measures = Clock::now();
+  std::vector<std::optional<CandidateFailure>> final_failures(top.size());
   ParallelFor(top.size(), threads, [&](std::size_t i, int) {
     Entry& e = pool[top[i]];
     PlannedGrasp& g = result.grasps[i];
@@ -526,7 +555,12 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
     g.model = *e.eval.model;
     g.score = e.score;
     const auto t0 = Clock::now();
-    g.measures = ComputeMeasures(g.model, o.scoring, robust);
+    try {
+      g.measures = ComputeMeasures(g.model, o.scoring, robust);
+    } catch (const std::exception& ex) {  // the grasp is dropped below, the failure kept
+      final_failures[i] = FailureOf(e.index, "measures", e.eval);
+      final_failures[i]->message = ex.what();
+    }
     g.times.quality = Since(t0);
     g.force_closure = g.measures.q_u.status == quality::EpsilonStatus::kForceClosure;
   });
@@ -534,12 +568,30 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
   const auto t_approach = Clock::now();
   if (o.approach.enabled) {
     ParallelFor(result.grasps.size(), threads, [&](std::size_t i, int) {
+      if (final_failures[i]) return;
       PlannedGrasp& g = result.grasps[i];
-      g.approach = CheckApproach(hand, ctx.collision(), g.sample.X_WH, g.q_preshape, ctx.approach_frame().a_H,
-                                 DeriveSeed(o.seed, g.candidate, kStreamApproach), o.approach);
+      try {
+        g.approach = CheckApproach(hand, ctx.collision(), g.sample.X_WH, g.q_preshape, ctx.approach_frame().a_H,
+                                   DeriveSeed(o.seed, g.candidate, kStreamApproach), o.approach);
+      } catch (const std::exception& ex) {
+        final_failures[i] = FailureOf(g.candidate, "approach", pool[top[i]].eval);
+        final_failures[i]->message = ex.what();
+      }
     });
   }
   sum.approach_seconds = Since(t_approach);
+  // Grasps whose measures or approach check threw leave the result (ranks close up); failures are kept.
+  std::vector<PlannedGrasp> kept;
+  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
+    if (final_failures[i]) {
+      result.failures.push_back(std::move(*final_failures[i]));
+      continue;
+    }
+    kept.push_back(std::move(result.grasps[i]));
+    kept.back().rank = static_cast<int>(kept.size());
+  }
+  result.grasps = std::move(kept);
+  sum.numerical_failures = result.failures.size();
   if (result.grasps.empty()) {
     result.status = PlanStatus::kNoGraspFound;
   } else {

@@ -113,6 +113,42 @@ TEST(PlannerRun, ParallelJawOnBoxFindsForceClosureAndIsDeterministicAcrossThread
   ExpectSameGrasps(r1, r2);
 }
 
+TEST(PlannerRun, AFailingCandidateEvaluationStaysLocalAndIsKeptForAReproducer) {
+  // Fault injection: every candidate with an odd number of contacts throws before its objective, as a
+  // qhull or solver failure would. The run goes on; the failures are data, deterministic across threads.
+  const auto hand = BundledHand("parallel_jaw");
+  const auto box = objects::MakeBox({0.06, 0.04, 0.08});
+  const PlanningScene scene = ObjectOnTable(box, 0.0);
+  PlannerOptions o = SmallBudget(200);
+  o.approach.enabled = false;
+  o.before_objective = [](const GraspModel& m) {
+    if (m.grasp.contacts.size() % 2 == 1) GRASPQ_DEMAND(false, "injected failure, ", m.grasp.contacts.size(), " contacts");
+  };
+  const PlanResult r2 = PlanGrasps(hand, box, scene, o);
+  ASSERT_GT(r2.summary.rejections.count(kRejectNumericalFailure), 0u);
+  std::uint64_t total = r2.summary.accepted, sampling_failures = 0;
+  for (const auto& [k, v] : r2.summary.rejections) total += v;
+  EXPECT_EQ(total, r2.summary.samples);
+  EXPECT_EQ(r2.summary.numerical_failures, r2.failures.size());
+  for (const auto& f : r2.failures) {
+    sampling_failures += f.phase == "sampling";
+    EXPECT_NE(f.message.find("injected failure"), std::string::npos) << f.message;
+    ASSERT_TRUE(f.model.has_value());
+    EXPECT_EQ(f.model->grasp.contacts.size() % 2, 1u);
+  }
+  EXPECT_EQ(sampling_failures, r2.summary.rejections.at(kRejectNumericalFailure));
+  ASSERT_FALSE(r2.grasps.empty());
+  for (const auto& g : r2.grasps) EXPECT_EQ(g.contacts.size() % 2, 0u);
+  o.threads = 1;
+  const PlanResult r1 = PlanGrasps(hand, box, scene, o);
+  ExpectSameGrasps(r1, r2);
+  ASSERT_EQ(r1.failures.size(), r2.failures.size());
+  for (std::size_t i = 0; i < r1.failures.size(); ++i) {
+    EXPECT_EQ(r1.failures[i].candidate, r2.failures[i].candidate);
+    EXPECT_EQ(r1.failures[i].phase, r2.failures[i].phase);
+  }
+}
+
 TEST(PlannerRun, ThreeFingerAdaptiveGripperOnCylinder) {
   const auto hand = BundledHand("adaptive_gripper_3f");
   const auto cylinder = objects::MakeCylinder(0.03, 0.1);

@@ -83,6 +83,10 @@ struct PlannerOptions {
   double distinct_distance = 0.02;     ///< Returned grasps are ≥ this apart in PoseDistance [m].
   double distinct_angle_scale = 0.05;  ///< Length per radian in PoseDistance [m/rad].
   ApproachOptions approach;
+  /// Called with every candidate's grasp model just before its objective is evaluated, from worker
+  /// threads (must be thread-safe and deterministic). For fault injection in tests and for diagnostics:
+  /// whatever it throws is that candidate's numerical failure (PlanResult::failures). Empty: not called.
+  std::function<void(const GraspModel&)> before_objective;
   /// Throws InputError naming the field (e.g. "grasps", "closing.step") if a value is out of range.
   void Validate() const;
 };
@@ -130,11 +134,26 @@ enum class PlanStatus {
 /// "success", "partial", "no_grasp_found".
 const char* PlanStatusName(PlanStatus status);
 
+/// Rejection reason (CandidateEvaluation::rejection, PlanSummary::rejections) of a candidate whose
+/// evaluation threw (a qhull or solver failure, an InternalError): the failure stays local to it.
+inline constexpr const char* kRejectNumericalFailure = "numerical_failure";
+
+/// A candidate whose evaluation threw. The run went on without it; enough is kept to reproduce it.
+struct CandidateFailure {
+  std::uint64_t candidate = 0;      ///< Sample index (DeriveSeed(seed, candidate) draws it).
+  std::string phase;                ///< "sampling", "refinement", "measures" or "approach".
+  std::string message;              ///< what() of the exception.
+  GraspSample sample;               ///< The pre-grasp evaluated (after any retreat, or the perturbed one).
+  /// The grasp model when it was built before the failure (all a `graspq score` reproducer needs).
+  std::optional<GraspModel> model;
+};
+
 /// Counters and timings of a run.
 struct PlanSummary {
   std::uint64_t samples = 0;         ///< Candidates drawn and evaluated.
   std::uint64_t approach_samples = 0;  ///< Of which from the approach proposal.
   std::uint64_t accepted = 0;        ///< Candidates with a positive objective.
+  std::uint64_t numerical_failures = 0;  ///< Evaluations that threw (all phases; = PlanResult::failures.size()).
   std::map<std::string, std::uint64_t> rejections;  ///< Reason → count (docs/planner.md lists them).
   int batches = 0;                   ///< Batches evaluated.
   std::string stop_reason;           ///< "sample_budget" or "time_limit".
@@ -160,6 +179,9 @@ struct PlanSummary {
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoGraspFound;
   std::vector<PlannedGrasp> grasps;  ///< Best first, pairwise distinct.
+  /// Evaluations that threw, in a deterministic order (phase, then candidate index). A grasp whose final
+  /// measures or approach check threw is not in `grasps`. Non-empty: the run completed with failures.
+  std::vector<CandidateFailure> failures;
   PlanSummary summary;
   ApproachFrame approach_frame;      ///< Palm centre and approach axis used.
   std::string preshape_kind;         ///< "synergy" or "actuator".
@@ -189,7 +211,8 @@ ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach
                                 const CollisionScene* collision = nullptr);
 
 /// Plans grasps (file comment). Throws InputError on invalid options or scene; expected outcomes (no
-/// force-closure grasp, budget reached) are in the result.
+/// force-closure grasp, budget reached) are in the result, and so are candidates whose evaluation threw
+/// (PlanResult::failures: counted, kept for a reproducer, the run goes on).
 PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectModel& object,
                       const PlanningScene& scene, const PlannerOptions& options,
                       const ProgressCallback& progress = nullptr);
@@ -202,7 +225,8 @@ struct CandidateEvaluation {
   ClosingResult closing;
   std::optional<GraspModel> model;  ///< Set when the hand touched the object.
   ObjectiveValue value;             ///< score and rejection.
-  std::string rejection;            ///< "" if accepted, else the reason (closing or objective).
+  std::string rejection;            ///< "" if accepted, else the reason (closing, objective, kRejectNumericalFailure).
+  std::string error;                ///< rejection = kRejectNumericalFailure: what() of the exception.
   PhaseTimes times;
 };
 
@@ -216,7 +240,9 @@ class PlanningContext {
   ~PlanningContext();
   PlanningContext(PlanningContext&&) noexcept;
 
-  /// Evaluates the sample (closing, contacts, grasp model, objective).
+  /// Evaluates the sample (closing, contacts, grasp model, objective). Does not throw on a numerical
+  /// failure: an exception from the closing, the model or the objective becomes rejection
+  /// kRejectNumericalFailure with `error` set (and `model` when it was built).
   CandidateEvaluation Evaluate(const GraspSample& sample, double threshold = 0.0) const;
   /// Draws candidate `index` of the run (seeded with DeriveSeed(options.seed, index)).
   GraspSample Sample(std::uint64_t index) const;
@@ -235,6 +261,8 @@ class PlanningContext {
   friend PlanResult PlanGrasps(const kinematics::HandModel&, const objects::ObjectModel&, const PlanningScene&,
                                const PlannerOptions&, const ProgressCallback&);
   struct Impl;
+  /// Evaluate without the failure handling: fills `e` (e->sample set) as far as it gets, may throw.
+  void EvaluateInto(double threshold, CandidateEvaluation* e) const;
   std::unique_ptr<Impl> impl_;
 };
 
