@@ -287,7 +287,8 @@ void BenchmarkOptions::Validate() const {
 }
 
 RunRecord RunBenchmark(const SchemeHand& sh, const std::string& scheme_name, const objects::ObjectModel& object,
-                       const std::string& object_label, const BenchmarkOptions& o) {
+                       const std::string& object_label, const BenchmarkOptions& o,
+                       std::vector<planner::CandidateFailure>* failures) {
   o.Validate();
   const auto t0 = std::chrono::steady_clock::now();
   planner::PlannerOptions po;
@@ -302,10 +303,15 @@ RunRecord RunBenchmark(const SchemeHand& sh, const std::string& scheme_name, con
   po.scoring.pgr_max_evaluations = o.pgr_max_evaluations;
   po.refinement.enabled = o.refine;
   po.approach.enabled = false;
+  po.before_objective = o.before_objective;
   planner::PlanningScene scene;
   if (o.table) scene = planner::ObjectOnTable(object);
-  const planner::PlanResult r = planner::PlanGrasps(sh.hand, object, scene, po);
+  planner::PlanResult r = planner::PlanGrasps(sh.hand, object, scene, po);
   RunRecord rec;
+  rec.numerical_failures = r.failures.size();
+  if (failures) {
+    for (auto& f : r.failures) failures->push_back(std::move(f));
+  }
   rec.scheme = scheme_name;
   rec.object = object_label;
   rec.seed = o.seed;
@@ -324,7 +330,20 @@ RunRecord RunBenchmark(const SchemeHand& sh, const std::string& scheme_name, con
     rec.best_q_f = std::max(rec.best_q_f, g.measures.q_f.value);
     if (o.robustness) {
       std::optional<quality::PgrResult> pgr = g.measures.pgr;
-      if (!pgr) pgr = planner::ComputeMeasures(g.model, po.scoring, true).pgr;
+      try {
+        if (!pgr) pgr = planner::ComputeMeasures(g.model, po.scoring, true).pgr;
+      } catch (const std::exception& e) {  // stays local: this grasp has no PGR, the run goes on
+        ++rec.numerical_failures;
+        if (failures) {
+          planner::CandidateFailure f;
+          f.candidate = g.candidate;
+          f.phase = "robustness";
+          f.message = e.what();
+          f.sample = g.sample;
+          f.model = g.model;
+          failures->push_back(std::move(f));
+        }
+      }
       if (pgr) rec.best_pgr = std::max(rec.best_pgr, pgr->value);
     }
   }
@@ -337,7 +356,10 @@ RunRecord RunBenchmark(const SchemeHand& sh, const std::string& scheme_name, con
 namespace {
 const std::vector<std::string> kRunColumns = {
     "scheme",   "object",   "seed",  "inputs",   "status",  "grasps", "force_closure_grasps", "best_q_u", "best_q_f",
-    "best_pgr", "samples",  "accepted", "force_closure_rate", "stop_reason", "plan_seconds", "seconds"};
+    "best_pgr", "samples",  "accepted", "force_closure_rate", "stop_reason", "plan_seconds", "seconds",
+    "numerical_failures"};
+/// Columns of runs.csv files written before numerical_failures was added (still read: 0 failures).
+const std::vector<std::string> kRunColumnsWithoutFailures(kRunColumns.begin(), kRunColumns.end() - 1);
 }
 
 std::string RunsCsvHeader() { return CsvLine(kRunColumns); }
@@ -346,18 +368,21 @@ std::string RunCsvLine(const RunRecord& r) {
   return CsvLine({r.scheme, r.object, std::to_string(r.seed), std::to_string(r.inputs), r.status, std::to_string(r.grasps),
                   std::to_string(r.force_closure_grasps), CsvNumber(r.best_q_u), CsvNumber(r.best_q_f),
                   CsvNumber(r.best_pgr), std::to_string(r.samples), std::to_string(r.accepted),
-                  CsvNumber(r.force_closure_rate), r.stop_reason, CsvNumber(r.plan_seconds), CsvNumber(r.seconds)});
+                  CsvNumber(r.force_closure_rate), r.stop_reason, CsvNumber(r.plan_seconds), CsvNumber(r.seconds),
+                  std::to_string(r.numerical_failures)});
 }
 
 std::vector<RunRecord> ParseRunsCsv(const std::string& text, const std::string& what) {
   const auto rows = ParseCsv(text, what);
-  GRASPQ_THROW_UNLESS(!rows.empty() && rows.front() == kRunColumns, what,
-                      ": line 1 is not the runs.csv header (", RunsCsvHeader().substr(0, RunsCsvHeader().size() - 1), ")");
+  GRASPQ_THROW_UNLESS(!rows.empty() && (rows.front() == kRunColumns || rows.front() == kRunColumnsWithoutFailures),
+                      what, ": line 1 is not the runs.csv header (", RunsCsvHeader().substr(0, RunsCsvHeader().size() - 1),
+                      ")");
+  const std::size_t columns = rows.front().size();
   std::vector<RunRecord> out;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto& f = rows[i];
     const std::string where = what + ": line " + std::to_string(i + 1);
-    GRASPQ_THROW_UNLESS(f.size() == kRunColumns.size(), where, ": ", f.size(), " fields, expected ", kRunColumns.size());
+    GRASPQ_THROW_UNLESS(f.size() == columns, where, ": ", f.size(), " fields, expected ", columns);
     auto num = [&](std::size_t k) {
       const std::string& s = f[k];
       if (s == "nan") return std::nan("");
@@ -388,6 +413,7 @@ std::vector<RunRecord> ParseRunsCsv(const std::string& text, const std::string& 
     r.stop_reason = f[13];
     r.plan_seconds = num(14);
     r.seconds = num(15);
+    if (columns > 16) r.numerical_failures = static_cast<std::uint64_t>(num(16));
     out.push_back(r);
   }
   return out;

@@ -47,6 +47,10 @@ void CheckGrid(const std::vector<double>& grid, const char* field, double min_ex
 
 /// What one job computes.
 enum class JobKind { kPcr, kPgr, kQf, kQu };
+const char* JobKindName(JobKind kind) {
+  static const char* const kNames[] = {"PCR", "PGR", "Q_F", "Q_U"};
+  return kNames[static_cast<int>(kind)];
+}
 
 /// Key of a unique computation: kind, grasp index, μ, f_max, nz (−1 = fully actuated).
 using JobKey = std::tuple<int, int, double, double, int>;
@@ -250,6 +254,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return cost(jobs[a]) > cost(jobs[b]); });
 
+  std::vector<std::optional<StudyFailure>> job_failures(jobs.size());
   planner::ParallelFor(order.size(), options.threads, [&](size_t i, int) {
     const size_t j = order[i];
     const auto& [kind_i, grasp, mu, fmax, nz] = jobs[j];
@@ -262,50 +267,70 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
     }
     const auto t = Clock::now();
     JobOutput& out = outputs[j];
-    if (kind == JobKind::kPcr || kind == JobKind::kPgr) {
-      quality::RobustnessModel model;
-      model.contacts = contacts;
-      model.reference_point = geo.center;
-      model.torque_scale = geo.max_contact_distance;
-      model.hand_jacobian = geo.hand_jacobian;
-      model.joint_stiffness = Kq;
-      model.contact_stiffness = quality::ContactStiffness::Uniform(options.contact_stiffness, options.contact_stiffness);
-      if (nz > 0) {
-        model.synergies = synergies;
-        model.activated_synergies = nz;
-      }
-      model.min_force = options.min_force;
-      if (kind == JobKind::kPcr) {
-        const quality::PcrResult r = quality::ComputePcr(model, options.pcr);
-        out.robustness.value = r.value;
-        out.robustness.status = quality::PcrStatusName(r.status);
-        out.robustness.combination = CombinationLetters(r.states);
-        out.robustness.evaluated = 1;
+    // The computation as a grasp, for the failure record (the Q jobs' measure reads it as is).
+    quality::Grasp g;
+    g.contacts = contacts;
+    g.reference_point = geo.center;
+    g.torque_radius = geo.max_contact_distance;
+    g.force_bound = options.force_bound;
+    g.cone = options.cone;
+    if (kind == JobKind::kQu) g.actuation = result.actuation_fig7;
+    std::ostringstream job;
+    job << JobKindName(kind) << " " << result.grasps[static_cast<size_t>(grasp)].name
+        << " mu=" << mu << " fmax=" << fmax << " nz=" << nz;
+    std::optional<quality::RobustnessModel> robustness;
+    try {
+      if (kind == JobKind::kPcr || kind == JobKind::kPgr) {
+        quality::RobustnessModel model;
+        model.contacts = contacts;
+        model.reference_point = geo.center;
+        model.torque_scale = geo.max_contact_distance;
+        model.hand_jacobian = geo.hand_jacobian;
+        model.joint_stiffness = Kq;
+        model.contact_stiffness = quality::ContactStiffness::Uniform(options.contact_stiffness,
+                                                                     options.contact_stiffness);
+        if (nz > 0) {
+          model.synergies = synergies;
+          model.activated_synergies = nz;
+        }
+        model.min_force = options.min_force;
+        robustness = model;
+        if (options.before_job) options.before_job(job.str());
+        if (kind == JobKind::kPcr) {
+          const quality::PcrResult r = quality::ComputePcr(model, options.pcr);
+          out.robustness.value = r.value;
+          out.robustness.status = quality::PcrStatusName(r.status);
+          out.robustness.combination = CombinationLetters(r.states);
+          out.robustness.evaluated = 1;
+        } else {
+          quality::PgrOptions po;
+          po.pcr = options.pcr;
+          const quality::PgrResult r = quality::ComputePgr(model, po);
+          out.robustness.value = r.value;
+          out.robustness.status = quality::PgrStatusName(r.status);
+          out.robustness.combination = CombinationLetters(r.best_combination);
+          out.robustness.evaluated = r.evaluated;
+        }
+        out.robustness.seconds = SecondsSince(t);
       } else {
-        quality::PgrOptions po;
-        po.pcr = options.pcr;
-        const quality::PgrResult r = quality::ComputePgr(model, po);
-        out.robustness.value = r.value;
-        out.robustness.status = quality::PgrStatusName(r.status);
-        out.robustness.combination = CombinationLetters(r.best_combination);
-        out.robustness.evaluated = r.evaluated;
+        if (options.before_job) options.before_job(job.str());
+        const quality::EpsilonResult r = quality::ComputeEpsilon(
+            g, kind == JobKind::kQu ? quality::WrenchSpace::kU : quality::WrenchSpace::kF);
+        out.epsilon.value = r.value;
+        out.epsilon.status = quality::ToString(r.status);
+        out.epsilon.seconds = SecondsSince(t);
       }
-      out.robustness.seconds = SecondsSince(t);
-    } else {
-      quality::Grasp g;
-      g.contacts = contacts;
-      g.reference_point = geo.center;
-      g.torque_radius = geo.max_contact_distance;
-      g.force_bound = options.force_bound;
-      g.cone = options.cone;
-      if (kind == JobKind::kQu) g.actuation = result.actuation_fig7;
-      const quality::EpsilonResult r =
-          quality::ComputeEpsilon(g, kind == JobKind::kQu ? quality::WrenchSpace::kU : quality::WrenchSpace::kF);
-      out.epsilon.value = r.value;
-      out.epsilon.status = quality::ToString(r.status);
-      out.epsilon.seconds = SecondsSince(t);
+    } catch (const std::exception& e) {  // stays local: NaN in the figures, the failure recorded
+      out = JobOutput{};
+      out.robustness.value = out.epsilon.value = std::numeric_limits<double>::quiet_NaN();
+      out.robustness.status = out.epsilon.status = "numerical_failure";
+      out.robustness.seconds = out.epsilon.seconds = SecondsSince(t);
+      job_failures[j] = StudyFailure{job.str(), e.what(), g, robustness};
     }
   });
+  for (auto& f : job_failures) {
+    if (f) result.failures.push_back(std::move(*f));
+  }
 
   auto get = [&](JobKind kind, int grasp, double mu, double fmax, int nz) -> const JobOutput& {
     return outputs[index.at(JobKey{static_cast<int>(kind), grasp, mu, fmax, nz})];

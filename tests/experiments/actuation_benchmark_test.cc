@@ -163,6 +163,14 @@ TEST(ActuationBenchmarkTest, RunsCsvRoundTripAndSummary) {
   EXPECT_NE(ErrorOf([&] { ParseRunsCsv("a,b\n", "runs.csv"); }).find("runs.csv: line 1 is not the runs.csv header"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParseRunsCsv(RunsCsvHeader() + "x,y\n", "runs.csv"); }).find("line 2: 2 fields"), std::string::npos);
+  // numerical_failures round-trips; a runs.csv written before the column existed reads as 0 failures.
+  RunRecord c = a;
+  c.numerical_failures = 3;
+  EXPECT_EQ(ParseRunsCsv(RunsCsvHeader() + RunCsvLine(c), "runs.csv").at(0).numerical_failures, 3u);
+  auto drop_last_field = [](const std::string& line) { return line.substr(0, line.rfind(',')) + "\n"; };
+  const auto old_runs = ParseRunsCsv(drop_last_field(RunsCsvHeader()) + drop_last_field(RunCsvLine(c)), "runs.csv");
+  EXPECT_EQ(old_runs.at(0).numerical_failures, 0u);
+  EXPECT_EQ(old_runs.at(0).best_q_u, a.best_q_u);
 }
 
 TEST(ActuationBenchmarkTest, OneRunIsDeterministicAndSummarised) {
@@ -189,6 +197,34 @@ TEST(ActuationBenchmarkTest, OneRunIsDeterministicAndSummarised) {
   EXPECT_DOUBLE_EQ(r1.force_closure_rate, static_cast<double>(r1.accepted) / 24.0);
   EXPECT_GE(r1.best_q_f, 0.0);
   EXPECT_LE(r1.force_closure_grasps, r1.grasps);
+}
+
+TEST(ActuationBenchmarkTest, AFailingCandidateIsCountedAndReturnedAndTheRunGoesOn) {
+  const kinematics::HandModel hand = Hand("adaptive_gripper_3f");
+  ActuationScheme own;
+  own.name = "own";
+  own.kind = SchemeKind::kActuators;
+  const SchemeHand sh = ApplyScheme(hand, own);
+  const objects::ObjectModel box = LoadObjectSpec("box:0.05x0.05x0.05");
+  BenchmarkOptions o;
+  o.samples = 24;
+  o.grasps = 2;
+  o.table = false;
+  o.threads = 1;
+  o.robustness = false;
+  o.before_objective = [](const planner::GraspModel& m) {
+    if (m.grasp.contacts.size() % 2 == 1) throw InternalError("injected failure");
+  };
+  std::vector<planner::CandidateFailure> failures;
+  const RunRecord r = RunBenchmark(sh, "own", box, "box", o, &failures);
+  EXPECT_EQ(r.samples, 24u);
+  ASSERT_GT(r.numerical_failures, 0u);
+  ASSERT_EQ(failures.size(), r.numerical_failures);
+  for (const auto& f : failures) {
+    EXPECT_EQ(f.message, "injected failure");
+    ASSERT_TRUE(f.model.has_value());
+    EXPECT_EQ(f.model->grasp.contacts.size() % 2, 1u);
+  }
 }
 
 TEST(ObjectSpecTest, GeneratedObjectsListsAndErrors) {

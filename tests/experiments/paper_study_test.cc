@@ -298,6 +298,40 @@ TEST(PaperStudyOptionsTest, ResultsDoNotDependOnThreadsAndBadOptionsThrow) {
                InputError);
 }
 
+TEST(PaperStudyOptionsTest, AFailingComputationIsRecordedAndTheStudyGoesOn) {
+  PaperStudyOptions o;
+  o.friction_grid = {0.8};
+  o.max_force_grid = {30};
+  o.max_synergies = 1;
+  o.fig7_synergies = 1;
+  o.threads = 2;
+  o.before_job = [](const std::string& job) {
+    if (job.rfind("PGR precision3 ", 0) == 0) throw InternalError("injected failure: " + job);
+  };
+  const PaperStudyResult r = RunPaperStudy(Hand(), PaperReferencePosture(), Hand().Synergy("pca").S, "pca", o);
+  ASSERT_FALSE(r.failures.empty());
+  for (const auto& f : r.failures) {
+    EXPECT_EQ(f.job.rfind("PGR precision3 ", 0), 0u) << f.job;
+    EXPECT_EQ(f.message, "injected failure: " + f.job);
+    EXPECT_EQ(f.grasp.contacts.size(), 3u);
+    ASSERT_TRUE(f.robustness.has_value());
+    EXPECT_EQ(f.robustness->hand_jacobian.rows(), 9);
+  }
+  bool saw_failed = false, saw_ok = false;
+  for (const auto& row : r.fig6) {
+    if (row.grasp == "precision3") {
+      saw_failed = true;
+      EXPECT_TRUE(std::isnan(row.pgr.value));
+      EXPECT_EQ(row.pgr.status, "numerical_failure");
+      EXPECT_NE(row.q_f.status, "numerical_failure");  // the other measures of the grasp are computed
+    } else {
+      saw_ok = saw_ok || (row.pgr.status != "numerical_failure" && !std::isnan(row.pgr.value));
+    }
+  }
+  EXPECT_TRUE(saw_failed);
+  EXPECT_TRUE(saw_ok);
+}
+
 TEST(PaperStudyOptionsTest, SynergyFilesInEveryAcceptedFormat) {
   const std::string dir = ::testing::TempDir();
   const Eigen::MatrixXd golden = LoadStudySynergyMatrix(GoldenPath("precision5_ftip"), 20);

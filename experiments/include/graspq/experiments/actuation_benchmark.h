@@ -14,6 +14,7 @@
 /// projection on the hand's own closing motion c = Σ_a closing_sign_a · ratios_a (0 if orthogonal).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,8 @@ struct BenchmarkOptions {
   bool refine = false;       ///< NLopt refinement of the best candidates.
   bool robustness = true;    ///< Compute PCR/PGR of the returned grasps.
   std::int64_t pgr_max_evaluations = 400;  ///< PGR budget per grasp (as the planner's default).
+  /// planner::PlannerOptions::before_objective of every run (fault injection in tests; empty: none).
+  std::function<void(const planner::GraspModel&)> before_objective;
   /// Throws InputError naming the field if a value is out of range.
   void Validate() const;
 };
@@ -105,12 +108,18 @@ struct RunRecord {
   std::string stop_reason;         ///< "sample_budget" or "time_limit".
   double plan_seconds = 0.0;       ///< PlanGrasps wall time.
   double seconds = 0.0;            ///< Plan + robustness measures.
+  /// Candidate evaluations that threw (planner::PlanResult::failures, plus robustness measures of returned
+  /// grasps that threw): the run went on without them. runs.csv files without the column read as 0.
+  std::uint64_t numerical_failures = 0;
 };
 
 /// Plans grasps for `scheme_hand` on `object` and summarises them. Deterministic when the sample budget
-/// ends the search (RunRecord::stop_reason). Throws InputError on invalid options.
+/// ends the search (RunRecord::stop_reason). Throws InputError on invalid options. Candidates whose
+/// evaluation threw are counted (RunRecord::numerical_failures) and, when `failures` is given, appended to
+/// it (planner order, then the robustness measures' failures with phase "robustness").
 RunRecord RunBenchmark(const SchemeHand& scheme_hand, const std::string& scheme_name, const objects::ObjectModel& object,
-                       const std::string& object_label, const BenchmarkOptions& options);
+                       const std::string& object_label, const BenchmarkOptions& options,
+                       std::vector<planner::CandidateFailure>* failures = nullptr);
 
 /// runs.csv: header line.
 std::string RunsCsvHeader();

@@ -21,6 +21,8 @@
 ///    vs f_max.
 /// Every contact has the same μ, f_min and f_max. External wrench w = 0 (as in the paper and SynGrasp).
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +86,10 @@ struct PaperStudyOptions {
   quality::ForceBound force_bound = quality::ForceBound::kMagnitude;
   quality::ConeOptions cone;
   std::vector<std::string> fingers = {"thumb", "index", "middle", "ring", "little"};  ///< Finger names.
+  /// Called with each computation's description (StudyFailure::job) just before it runs, from worker
+  /// threads (thread-safe, deterministic). For fault injection in tests: what it throws is that
+  /// computation's numerical failure. Empty: not called.
+  std::function<void(const std::string& job)> before_job;
   /// Replaces the contacts of the power grasp (exactly 6; empty = PaperGrasps' default). Fig. 7's
   /// actuation matrix then has one actuator per distinct finger, in order of first appearance.
   std::vector<LinkFractionContact> power_contacts;
@@ -159,6 +165,17 @@ struct Observation {
   std::string numbers_json;
 };
 
+/// A computation of the study that threw (a qhull or solver failure, an InternalError). Its value is NaN
+/// with status "numerical_failure" in the figures; the study went on.
+struct StudyFailure {
+  std::string job;      ///< E.g. "PGR power6 mu=0.8 fmax=30 nz=3" (nz = -1: fully actuated).
+  std::string message;  ///< what() of the exception.
+  /// The grasp as the measure saw it (contacts with μ and f_max, c, ρ, force bound, cone; A for Q_U):
+  /// with `robustness` (PCR / PGR jobs: J, S, nz, Kq, Ks, f_min) all a `graspq score` reproducer needs.
+  quality::Grasp grasp;
+  std::optional<quality::RobustnessModel> robustness;
+};
+
 /// Everything the study computed.
 struct PaperStudyResult {
   PaperStudyOptions options;   ///< The options it ran with.
@@ -171,6 +188,7 @@ struct PaperStudyResult {
   std::vector<Fig5Row> fig5;  ///< Grasp-major (precision3, precision4, precision5, power6), then nz.
   std::vector<Fig6Row> fig6;  ///< The μ sweep, then the f_max sweep; grasps 2 … 6 contacts per point.
   std::vector<Fig7Row> fig7;  ///< The μ sweep, then the f_max sweep.
+  std::vector<StudyFailure> failures;  ///< Computations that threw, in job order (deterministic).
   double seconds = 0.0;       ///< Wall time.
 };
 
