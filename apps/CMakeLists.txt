@@ -8,6 +8,7 @@ add_library(graspq_app_io STATIC
   io/output.cc
   io/grasp_json.cc
   io/robustness_json.cc
+  io/reproducer.cc
 )
 target_include_directories(graspq_app_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app_io PUBLIC cxx_std_17)

@@ -39,6 +39,7 @@
 #include "graspq/planner/parallel.h"
 #include "io/candidates_json.h"
 #include "io/output.h"
+#include "io/reproducer.h"
 #include "io/result_scene.h"
 
 namespace graspq::app {
@@ -47,9 +48,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-/// Exit code of a run that finished but skipped candidates (numerical failures, invalid input with
-/// --on-error skip): every other candidate is in the outputs.
-constexpr int kExitCompletedWithFailures = 3;
 /// Failures listed in the summary (all are in the records).
 constexpr std::size_t kSummaryFailures = 100;
 
@@ -133,7 +131,7 @@ struct RunSummary {
     json j = {{"candidates", candidates},     {"in_shard", in_shard},           {"already_scored", resumed},
               {"scored", scored},             {"by_status", by_status},         {"failures", failures_total},
               {"failures_listed", failures},  {"seconds", seconds},
-              {"result", failures_total ? "completed with failures" : "completed"}};
+              {"result", CompletionName(failures_total > 0)}};
     return j;
   }
 };

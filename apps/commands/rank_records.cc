@@ -2,13 +2,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "graspq/experiments/csv.h"
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/wrench_space.h"
 #include "io/grasp_json.h"
+#include "io/reproducer.h"
 
 namespace graspq::app {
 namespace {
@@ -189,9 +188,8 @@ json FailureRecord(const Candidate& c, const std::string& message, const std::st
 }
 
 std::string WriteReproducer(const Candidate& c, const RankScoring& s, const std::string& dir) {
+  json doc;
   try {
-    std::filesystem::create_directories(dir);
-    json doc;
     if (c.kind == "contacts") {
       doc = EffectiveGraspDocument(c, s);
     } else {
@@ -199,16 +197,11 @@ std::string WriteReproducer(const Candidate& c, const RankScoring& s, const std:
       cand["id"] = c.id;
       doc = {{"format", "graspq-candidates/1"}, {"candidates", json::array({cand})}};
     }
-    const std::string path = (std::filesystem::path(dir) / ("candidate_" + std::to_string(c.index) +
-                                                            (c.kind == "contacts" ? ".grasp.json" : ".candidates.json")))
-                                 .string();
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << doc.dump(2) << "\n";
-    out.flush();
-    return out.good() ? path : std::string();
   } catch (const std::exception&) {
     return std::string();
   }
+  return WriteReproducerFile(doc, dir, "candidate_" + std::to_string(c.index) +
+                                           (c.kind == "contacts" ? ".grasp.json" : ".candidates.json"));
 }
 
 std::string ReproduceCommand(const Candidate& c, const std::string& reproducer, const RankScoring& s) {

@@ -15,7 +15,10 @@
 #include "graspq/experiments/resources.h"
 #include "graspq/kinematics/synergy.h"
 #include "graspq/kinematics/urdf_loader.h"
+#include "io/grasp_json.h"
 #include "io/output.h"
+#include "io/reproducer.h"
+#include "io/robustness_json.h"
 #include "io/plots.h"
 
 namespace graspq::app {
@@ -39,6 +42,7 @@ struct StudyArgs {
   bool no_plots = false;
   std::string plot_script;
   std::string power_contacts;
+  int test_fail_contacts = -1;
   OutputFormat format = OutputFormat::kJson;
 };
 
@@ -104,6 +108,11 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
   o.pcr.method = quality::ParsePcrMethod(a.pcr_method, "--pcr-method");
   if (!a.power_contacts.empty()) o.power_contacts = ParseContacts(a.power_contacts);
   o.threads = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (a.test_fail_contacts >= 0) {
+    o.before_job = [n = a.test_fail_contacts](const std::string&, const quality::Grasp& g) {
+      InjectFailureIfContacts(n, g.contacts.size());
+    };
+  }
 
   const experiments::PaperStudyResult result =
       experiments::RunPaperStudy(hand, experiments::PaperReferencePosture(), S, source, o);
@@ -137,6 +146,27 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
         (dir / "plot.log").string(), expected);
     plots = PlotReport(run, expected.size(), *ctx.err, "(CSV files are written)");
   }
+  // Failures stay local: one reproducer grasp file per failed computation (`graspq score` reads it).
+  nlohmann::json failures = nlohmann::json::array();
+  for (std::size_t k = 0; k < result.failures.size(); ++k) {
+    const experiments::StudyFailure& f = result.failures[k];
+    nlohmann::json doc = GraspToJson(f.grasp);
+    if (f.robustness) {
+      doc.update(RobustnessFieldsToJson(*f.robustness));
+      doc["pcr_method"] = quality::PcrMethodName(o.pcr.method);
+      doc["bicchi_k"] = o.pcr.bicchi_k;
+    }
+    const std::string path =
+        WriteReproducerFile(doc, (dir / "failures").string(), "job_" + std::to_string(k) + ".grasp.json");
+    nlohmann::json item = {{"job", f.job}, {"status", "numerical_failure"}, {"error", f.message}};
+    if (!path.empty()) {
+      item["reproducer"] = path;
+      item["reproduce"] = "graspq score " + path;
+    }
+    failures.push_back(item);
+  }
+  summary["failures"] = failures;
+  summary["result"] = CompletionName(!failures.empty());
   summary["plots"] = plots;
   summary["files"] = {(dir / "fig4.csv").string(), (dir / "fig5.csv").string(), (dir / "fig6.csv").string(),
                       (dir / "fig7.csv").string(), (dir / "summary.json").string()};
@@ -156,9 +186,17 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
     t << "\nFig. 4 (5-contact precision grasp): nz, PCR, PGR\n";
     for (const auto& r : result.fig4) t << "  " << r.nz << "  " << r.pcr.value << "  " << r.pgr.value << "\n";
     t << "time: " << result.seconds << " s\n";
+    for (const auto& f : failures) {
+      t << "FAILED " << f["job"].get<std::string>() << ": " << f["error"].get<std::string>()
+        << (f.contains("reproduce") ? "  (reproduce: " + f["reproduce"].get<std::string>() + ")" : "") << "\n";
+    }
     *ctx.out << t.str();
   }
-  return 0;
+  if (!failures.empty()) {
+    *ctx.err << "graspq study: completed with " << failures.size() << " failed computation(s) (NaN in the figures); "
+             << "reproducers in " << (dir / "failures").string() << "\n";
+  }
+  return failures.empty() ? 0 : kExitCompletedWithFailures;
 }
 
 }  // namespace
@@ -194,6 +232,9 @@ void RegisterStudyCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--threads", a->threads, "Worker threads (default: all cores; results do not depend on it)");
   cmd->add_flag("--no-plots", a->no_plots, "Write the CSV and JSON files only");
   cmd->add_option("--plot-script", a->plot_script, "gnuplot script (default: the bundled scripts/plot_study.gp)");
+  cmd->add_option("--test-fail-contacts", a->test_fail_contacts,
+                  "Fault injection for tests: computations on grasps with N contacts fail")
+      ->group("");  // hidden
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunStudy(*a, ctx); }; });
 }

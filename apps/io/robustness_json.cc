@@ -222,6 +222,31 @@ quality::RobustnessModel MakeRobustnessModel(const std::vector<quality::Contact>
   return m;
 }
 
+json RobustnessFieldsToJson(const quality::RobustnessModel& m) {
+  json j;
+  j["hand_jacobian"] = MatrixJson(m.hand_jacobian);
+  if (m.synergies.size() > 0) {
+    j["synergies"] = MatrixJson(m.synergies);
+    if (m.activated_synergies >= 0) j["activated_synergies"] = m.activated_synergies;
+  }
+  if (m.joint_stiffness.size() > 0) j["joint_stiffness"] = MatrixJson(m.joint_stiffness);
+  const ContactStiffness& k = m.contact_stiffness;
+  if (k.full) {
+    j["contact_stiffness"] = MatrixJson(*k.full);
+  } else if (!k.per_contact.empty()) {
+    json pairs = json::array();
+    for (const auto& p : k.per_contact) pairs.push_back({p[0], p[1]});
+    j["contact_stiffness"] = pairs;
+  } else {
+    j["contact_stiffness"] = {{"tangential", k.tangential}, {"normal", k.normal}};
+  }
+  j["min_force"] = m.min_force;
+  if (!m.external_wrench.isZero(0.0)) {
+    j["external_wrench"] = std::vector<double>(m.external_wrench.data(), m.external_wrench.data() + 6);
+  }
+  return j;
+}
+
 json PcrToJson(const quality::PcrResult& r, const quality::PcrOptions& o, double torque_scale) {
   json j;
   j["value"] = std::isinf(r.value) ? json(nullptr) : json(r.value);

@@ -60,6 +60,12 @@ quality::RobustnessModel MakeRobustnessModel(const std::vector<quality::Contact>
                                              double torque_scale, const RobustnessInput& input,
                                              const std::string& where);
 
+/// The robustness fields of `model` in the form ParseRobustnessFields reads (SI units, "length_unit" m):
+/// hand_jacobian, synergies and activated_synergies (when S is given), joint_stiffness (when given),
+/// contact_stiffness (uniform, per contact or full), min_force, external_wrench (when non-zero). The
+/// contacts, c and ρ are the grasp document's (GraspToJson). For reproducer files.
+nlohmann::json RobustnessFieldsToJson(const quality::RobustnessModel& model);
+
 /// {"value", "method", "status", "min_margin_N", "sigma_max_GKR", "internal_force_dimension",
 ///  "active_constraints": [{"contact", "margin", "value_N"}], "force_world_N": [[fx,fy,fz] per contact],
 ///  "internal_force_world_N": [...], "bicchi_cost" (bicchi only), "units", "conventions"}.

@@ -73,6 +73,42 @@ TEST(StudyCli, SantelloSynergiesFromTheReferenceData) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/fig4.png"));
 }
 
+TEST(StudyCli, AFailedComputationIsExitThreeWithAScoreableReproducer) {
+  const std::string dir = test_support::ScratchDir() + "study_failures_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const CliResult r = RunCli("study paper --out " + Quote(dir) +
+                             " --mu-grid 0.8 --fmax-grid 30 --max-synergies 1 --fig7-synergies 1 --no-plots"
+                             " --test-fail-contacts 3");
+  ASSERT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("completed with"), std::string::npos) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["result"], "completed with failures");
+  ASSERT_FALSE(doc["failures"].empty());
+  bool pgr = false;
+  for (const auto& f : doc["failures"]) {
+    EXPECT_EQ(f["status"], "numerical_failure");
+    EXPECT_NE(f["error"].get<std::string>().find("injected failure"), std::string::npos) << f.dump();
+    ASSERT_TRUE(f.contains("reproducer")) << f.dump();
+    if (f["job"].get<std::string>().rfind("PGR", 0) != 0 || pgr) continue;
+    pgr = true;  // the reproducer scores with the same measure and nothing injected: a normal result
+    const CliResult s = RunCli("score " + Quote(f["reproducer"].get<std::string>()));
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const json score = json::parse(s.out);
+    EXPECT_EQ(score["contacts"].size(), 3u);
+    EXPECT_TRUE(score["measures"].contains("PGR")) << s.out;
+  }
+  EXPECT_TRUE(pgr);
+  std::ifstream fig6(dir + "/fig6.csv");
+  std::stringstream text;
+  text << fig6.rdbuf();
+  EXPECT_NE(text.str().find("numerical_failure"), std::string::npos) << text.str();
+  // Without the injection the same study is exit 0.
+  const CliResult ok = RunCli("study paper --out " + Quote(dir) +
+                              " --mu-grid 0.8 --fmax-grid 30 --max-synergies 1 --fig7-synergies 1 --no-plots");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(json::parse(ok.out)["result"], "completed");
+}
+
 TEST(StudyCli, BadInputIsExitTwo) {
   const std::string dir = test_support::ScratchDir() + "study_bad";
   const CliResult a = RunCli("study paper");
