@@ -31,6 +31,7 @@ add_library(graspq_app STATIC
   commands/rank_output.cc
   commands/rank_records.cc
   io/candidates_json.cc
+  io/planner_reproducer.cc
   commands/plan.cc
   commands/plan_request.cc
   io/plan_json.cc

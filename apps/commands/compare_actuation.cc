@@ -3,6 +3,7 @@
 // the time of each run in DIR/runs.csv (resumable: finished (scheme, object) pairs are skipped when re-run
 // on the same DIR), a per-scheme summary (median, quartiles) in DIR/summary.csv and .json, and plots
 // (PNG + SVG, gnuplot). docs/formats/schemes.md, docs/planner.md.
+#include <cctype>
 #include <filesystem>
 #include <iomanip>
 #include <map>
@@ -21,6 +22,8 @@
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/planner/scoring.h"
 #include "io/output.h"
+#include "io/planner_reproducer.h"
+#include "io/reproducer.h"
 #include "io/plots.h"
 
 namespace graspq::app {
@@ -45,6 +48,7 @@ struct CompareArgs {
   bool no_plots = false;
   std::string plot_script;
   bool quiet = false;
+  int test_fail_contacts = -1;  // hidden fault injection (tests of the failure handling)
   OutputFormat format = OutputFormat::kJson;
 };
 
@@ -85,7 +89,16 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
   o.refine = a.refine;
   o.robustness = !a.no_robustness;
   o.pgr_max_evaluations = a.pgr_max_evaluations;
+  if (a.test_fail_contacts >= 0) {
+    o.before_objective = [n = a.test_fail_contacts](const planner::GraspModel& m) {
+      InjectFailureIfContacts(n, m.grasp.contacts.size());
+    };
+  }
   o.Validate();
+  // The conventions of the reproducer files (as RunBenchmark scores).
+  planner::ScoringOptions scoring;
+  scoring.friction = o.friction;
+  scoring.pgr_max_evaluations = o.pgr_max_evaluations;
 
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
@@ -129,6 +142,7 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
   const bool bar = ctx.err_is_tty && !a.quiet;
   std::map<std::string, std::unique_ptr<objects::ObjectModel>> objects_loaded;
   const std::size_t total = schemes.size() * object_specs.size();
+  json failures = json::array();  // of this call's runs
   std::size_t index = 0, skipped = 0, ran = 0;
   for (const auto& scheme : schemes) {
     const experiments::SchemeHand sh = experiments::ApplyScheme(hand, scheme);
@@ -144,8 +158,21 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
             experiments::LoadObjectSpec(object_specs[k], a.object_scale, "--objects"));
       }
       if (bar) *ctx.err << "[" << index << "/" << total << "] " << scheme.name << " on " << labels[k] << " ..." << std::flush;
-      runs.push_back(experiments::RunBenchmark(sh, scheme.name, *obj, labels[k], o));
+      std::vector<planner::CandidateFailure> run_failures;
+      runs.push_back(experiments::RunBenchmark(sh, scheme.name, *obj, labels[k], o, &run_failures));
       ++ran;
+      // Failures stay local: listed with reproducers in DIR/failures/, the benchmark goes on (exit 3).
+      std::string prefix = scheme.name + "_" + labels[k] + "_";
+      for (char& ch : prefix) {
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '_';
+      }
+      json items = PlannerFailuresJson(run_failures);
+      WritePlannerReproducers(run_failures, scoring, (dir / "failures").string(), prefix, &items);
+      for (auto& f : items) {
+        f["scheme"] = scheme.name;
+        f["object"] = labels[k];
+        failures.push_back(std::move(f));
+      }
       if (bar) {
         *ctx.err << " Q_U " << runs.back().best_q_u << ", FC rate " << runs.back().force_closure_rate << ", "
                  << std::fixed << std::setprecision(1) << runs.back().seconds << " s\n" << std::defaultfloat;
@@ -180,6 +207,8 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
     plots = PlotReport(run, expected.size(), *ctx.err);
   }
 
+  std::uint64_t failures_total = 0;  // every run in runs.csv, resumed ones included
+  for (const auto& r : runs) failures_total += r.numerical_failures;
   json table = json::array();
   for (const auto& s : summary) {
     table.push_back({{"scheme", s.scheme},
@@ -212,6 +241,9 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
                       {"seconds", "wall time of the run (planning + robustness measures)"},
                       {"quartiles", "linear interpolation between order statistics (type 7)"}}},
                     {"summary", table},
+                    {"result", CompletionName(failures_total > 0)},
+                    {"numerical_failures", failures_total},
+                    {"failures", failures},
                     {"plots", plots},
                     {"files", {runs_path.string(), (dir / "summary.csv").string(), (dir / "summary.json").string()}}};
   const std::string text = doc.dump(2) + "\n";
@@ -236,6 +268,12 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
         << cell(s.best_q_u) << std::setw(30) << cell(s.best_pgr) << fc.str() << "\n";
     }
     *ctx.out << t.str();
+  }
+  if (failures_total > 0) {
+    *ctx.err << "graspq compare-actuation: completed with " << failures_total
+             << " failed candidate evaluation(s) (runs.csv numerical_failures; this call's are listed in "
+             << (dir / "summary.json").string() << " with reproducers in " << (dir / "failures").string() << ")\n";
+    return kExitCompletedWithFailures;
   }
   return 0;
 }
@@ -274,6 +312,9 @@ void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_flag("--no-plots", a->no_plots, "Write the CSV and JSON files only");
   cmd->add_option("--plot-script", a->plot_script, "gnuplot script (default: the bundled scripts/plot_actuation.gp)");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  cmd->add_option("--test-fail-contacts", a->test_fail_contacts,
+                  "Fault injection for tests: candidates with N contacts fail")
+      ->group("");  // hidden
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunCompare(*a, ctx); }; });
 }

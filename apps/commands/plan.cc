@@ -26,6 +26,8 @@
 #include "io/number_text.h"
 #include "io/output.h"
 #include "io/plan_json.h"
+#include "io/planner_reproducer.h"
+#include "io/reproducer.h"
 #include "io/result_scene.h"
 
 namespace graspq::app {
@@ -46,6 +48,8 @@ struct PlanArgs {
   bool quiet = false;
   std::vector<std::string> package_path;
   std::string tcp;
+  std::string failures_dir;     // --failures-dir (default OUT.failures or ./graspq_plan_failures)
+  int test_fail_contacts = -1;  // hidden fault injection (tests of the failure handling)
 };
 
 bool FileExists(const std::string& path) {
@@ -132,6 +136,12 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   AddPackagePathOption(*cmd, &a->package_path);
   cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "
                                    "the link frame, m)");
+  cmd->add_option("--failures-dir", a->failures_dir,
+                  "Where reproducer grasp files of failed candidates go (default OUT.failures beside --out, else "
+                  "./graspq_plan_failures); exit code 3 when some candidate failed");
+  cmd->add_option("--test-fail-contacts", a->test_fail_contacts,
+                  "Fault injection for tests: candidates with N contacts fail")
+      ->group("");  // hidden
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() {
     *selected = [a](const CommandContext& ctx) -> int {
@@ -147,7 +157,12 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       request.refine = !a->no_refine;
       request.approach = !a->no_approach;
       const planner::PlanningScene scene = MakePlanningScene(object, request);
-      const planner::PlannerOptions options = MakePlannerOptions(request);
+      planner::PlannerOptions options = MakePlannerOptions(request);
+      if (a->test_fail_contacts >= 0) {
+        options.before_objective = [n = a->test_fail_contacts](const planner::GraspModel& m) {
+          InjectFailureIfContacts(n, m.grasp.contacts.size());
+        };
+      }
 
       const bool bar = ctx.err_is_tty && !a->quiet;
       planner::ProgressCallback progress;
@@ -175,6 +190,10 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
         joints.push_back(g.q);
       }
       AddPoseConventions(hand, tool ? &*tool : nullptr, wrists, joints, &doc);
+      // Failures stay local: listed with a `graspq score` reproducer each; exit 3.
+      const std::string failures_dir =
+          !a->failures_dir.empty() ? a->failures_dir : (!a->out.empty() ? a->out + ".failures" : "graspq_plan_failures");
+      WritePlannerReproducers(result.failures, options.scoring, failures_dir, "", &doc["failures"]);
       const std::string json_text = doc.dump(2) + "\n";
       if (!a->out.empty()) WriteFileAtomically(a->out, json_text);
       if (!a->scene.empty() && !doc["grasps"].empty()) {
@@ -187,6 +206,13 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
         *ctx.out << PlanResultTable(doc);
       } else {
         *ctx.out << json_text;
+      }
+      if (!result.failures.empty()) {
+        *ctx.err << "graspq plan: completed with " << result.failures.size()
+                 << " failed candidate evaluation(s) (numerical_failure); first: candidate "
+                 << result.failures.front().candidate << " (" << result.failures.front().phase
+                 << "): " << result.failures.front().message << "; reproducers in " << failures_dir << "\n";
+        return kExitCompletedWithFailures;
       }
       return 0;
     };

@@ -8,6 +8,8 @@
 #include "commands/tool_frame.h"
 #include "graspq/common/version.h"
 #include "io/grasp_json.h"
+#include "io/planner_reproducer.h"
+#include "io/reproducer.h"
 
 namespace graspq::app {
 namespace {
@@ -157,6 +159,8 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
       {"graspq_version", kVersion},
       {"command", "plan"},
       {"status", planner::PlanStatusName(r.status)},
+      {"result", CompletionName(!r.failures.empty())},  // failures stay local (docs/planner.md)
+      {"failures", PlannerFailuresJson(r.failures)},
       {"message", message},
       {"problem",
        {{"hand", {{"name", in.hand.name}, {"urdf", in.hand_arg}, {"sidecar", in.hand.sidecar_path}}},
@@ -213,6 +217,7 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
        {{"samples", s.samples},
         {"approach_samples", s.approach_samples},
         {"accepted", s.accepted},
+        {"numerical_failures", s.numerical_failures},
         {"rejections", rejections},
         {"batches", s.batches},
         {"stop_reason", s.stop_reason},

@@ -295,7 +295,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
         }
         model.min_force = options.min_force;
         robustness = model;
-        if (options.before_job) options.before_job(job.str());
+        if (options.before_job) options.before_job(job.str(), g);
         if (kind == JobKind::kPcr) {
           const quality::PcrResult r = quality::ComputePcr(model, options.pcr);
           out.robustness.value = r.value;
@@ -313,7 +313,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
         }
         out.robustness.seconds = SecondsSince(t);
       } else {
-        if (options.before_job) options.before_job(job.str());
+        if (options.before_job) options.before_job(job.str(), g);
         const quality::EpsilonResult r = quality::ComputeEpsilon(
             g, kind == JobKind::kQu ? quality::WrenchSpace::kU : quality::WrenchSpace::kF);
         out.epsilon.value = r.value;

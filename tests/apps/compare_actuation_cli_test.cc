@@ -129,6 +129,38 @@ TEST_F(CompareActuationCli, DeterministicWhateverTheThreads) {
   }
 }
 
+TEST_F(CompareActuationCli, FailedCandidatesAreCountedWithReproducersAndExitThree) {
+  // Fault injection (hidden --test-fail-contacts): candidates with 1 contact throw while scored.
+  const CliResult r = RunCli(Args("cylinder:0.03x0.1") + " --no-plots --test-fail-contacts 1");
+  ASSERT_EQ(r.exit_code, 3) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["result"], "completed with failures");
+  ASSERT_FALSE(doc["failures"].empty());
+  EXPECT_EQ(doc["numerical_failures"].get<std::size_t>(), doc["failures"].size());
+  std::set<std::string> schemes;
+  for (const json& f : doc["failures"]) {
+    schemes.insert(f["scheme"].get<std::string>());
+    EXPECT_EQ(f["object"], "cylinder:0.03x0.1");
+    EXPECT_NE(f["error"].get<std::string>().find("injected failure"), std::string::npos) << f.dump();
+  }
+  ASSERT_TRUE(doc["failures"][0].contains("reproducer"));
+  EXPECT_NE(doc["failures"][0]["reproducer"].get<std::string>().find("/failures/own_cylinder_0.03x0.1_failure_0_"),
+            std::string::npos) << doc["failures"][0].dump();
+  const CliResult s = RunCli("score " + Quote(doc["failures"][0]["reproducer"].get<std::string>()));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(json::parse(s.out)["contacts"].size(), 1u);
+  // runs.csv counts them per run; a resumed call (nothing left to run) still reports exit 3.
+  const auto rows = Rows(ReadText(dir_ + "/runs.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_EQ(rows[0].back(), "numerical_failures");
+  std::size_t counted = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) counted += std::stoul(rows[i].back());
+  EXPECT_EQ(counted, doc["failures"].size());
+  const CliResult again = RunCli(Args("cylinder:0.03x0.1") + " --no-plots --test-fail-contacts 1");
+  EXPECT_EQ(again.exit_code, 3) << again.err;
+  EXPECT_TRUE(json::parse(again.out)["failures"].empty());  // listed by the call that ran them
+}
+
 TEST_F(CompareActuationCli, BadInputIsExitTwo) {
   std::ofstream(schemes_) << "schemes:\n  - {name: x, kind: synergies, synergies: 2}\n";
   const CliResult r = RunCli(Args("box:0.05x0.05x0.05"));

@@ -1,4 +1,5 @@
 // End-to-end runs of `graspq plan`: output format, re-scoring with `graspq score`, errors, determinism.
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,41 @@ TEST(PlanCli, WritesGraspsThatGraspqScoreReproduces) {
       }
     }
   }
+}
+
+TEST(PlanCli, FailedCandidatesAreListedWithScoreableReproducersAndExitThree) {
+  // Fault injection (hidden --test-fail-contacts): every candidate with 4 contacts throws while scored.
+  const std::string out = test_support::ScratchDir() + "plan_cli_failures_" + std::to_string(::getpid()) + ".json";
+  std::filesystem::remove_all(out + ".failures");
+  const auto r = RunCli(kJawOnBox + " --out '" + out + "' --test-fail-contacts 4");
+  ASSERT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("completed with"), std::string::npos) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(json::parse(Slurp(out)), doc);
+  EXPECT_EQ(doc["result"], "completed with failures");
+  ASSERT_FALSE(doc["failures"].empty());
+  EXPECT_EQ(doc["summary"]["numerical_failures"].get<std::size_t>(), doc["failures"].size());
+  EXPECT_GT(doc["summary"]["rejections"]["numerical_failure"].get<int>(), 0);
+  for (const json& g : doc["grasps"]) EXPECT_NE(g["hand_contacts"].size(), 4u);
+  for (const json& f : doc["failures"]) {
+    EXPECT_EQ(f["status"], "numerical_failure");
+    EXPECT_NE(f["error"].get<std::string>().find("injected failure"), std::string::npos) << f.dump();
+    EXPECT_TRUE(f.contains("X_WH") && f.contains("candidate") && f.contains("phase")) << f.dump();
+  }
+  // The reproducer is beside --out and scores (nothing is injected there): the same 4-contact grasp.
+  const json& first = doc["failures"][0];
+  ASSERT_TRUE(first.contains("reproducer")) << first.dump();
+  const std::string reproducer = first["reproducer"].get<std::string>();
+  EXPECT_EQ(reproducer.rfind(out + ".failures/", 0), 0u) << reproducer;
+  const auto s = RunCli("score '" + reproducer + "'");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(json::parse(s.out)["contacts"].size(), 4u);
+  // Without the injection: exit 0, "completed", no failures.
+  const auto ok = RunCli(kJawOnBox);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const json clean = json::parse(ok.out);
+  EXPECT_EQ(clean["result"], "completed");
+  EXPECT_TRUE(clean["failures"].empty());
 }
 
 TEST(PlanCli, SameSeedSameGraspsWhateverTheThreads) {

@@ -305,7 +305,7 @@ TEST(PaperStudyOptionsTest, AFailingComputationIsRecordedAndTheStudyGoesOn) {
   o.max_synergies = 1;
   o.fig7_synergies = 1;
   o.threads = 2;
-  o.before_job = [](const std::string& job) {
+  o.before_job = [](const std::string& job, const quality::Grasp&) {
     if (job.rfind("PGR precision3 ", 0) == 0) throw InternalError("injected failure: " + job);
   };
   const PaperStudyResult r = RunPaperStudy(Hand(), PaperReferencePosture(), Hand().Synergy("pca").S, "pca", o);

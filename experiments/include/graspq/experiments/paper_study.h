@@ -86,10 +86,10 @@ struct PaperStudyOptions {
   quality::ForceBound force_bound = quality::ForceBound::kMagnitude;
   quality::ConeOptions cone;
   std::vector<std::string> fingers = {"thumb", "index", "middle", "ring", "little"};  ///< Finger names.
-  /// Called with each computation's description (StudyFailure::job) just before it runs, from worker
-  /// threads (thread-safe, deterministic). For fault injection in tests: what it throws is that
-  /// computation's numerical failure. Empty: not called.
-  std::function<void(const std::string& job)> before_job;
+  /// Called with each computation's description (StudyFailure::job) and grasp just before its measure
+  /// runs, from worker threads (thread-safe, deterministic). For fault injection in tests: what it throws
+  /// is that computation's numerical failure. Empty: not called.
+  std::function<void(const std::string& job, const quality::Grasp& grasp)> before_job;
   /// Replaces the contacts of the power grasp (exactly 6; empty = PaperGrasps' default). Fig. 7's
   /// actuation matrix then has one actuator per distinct finger, in order of first appearance.
   std::vector<LinkFractionContact> power_contacts;
