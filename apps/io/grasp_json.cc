@@ -579,7 +579,7 @@ nlohmann::json QualityResultToJson(const quality::EpsilonResult& r) {
             {"hull_vertices", r.hull_vertices},
             {"hull_facets", r.hull_facets},
             {"rank", r.rank},
-            {"relative_tolerance", r.relative_tolerance},
+            {"relative_tolerance", r.relative_tolerance}, {"rounding_allowance", r.rounding_allowance},
             {"seconds", r.seconds},
             {"method", "support_function"},
             {"wrench_space", quality::ToString(r.space)},

@@ -115,6 +115,7 @@ TEST(ScoreCli, StdinOverridesExplicitAndOut) {
   EXPECT_EQ(j["conventions"]["cone"]["model"], "exact");
   EXPECT_EQ(j["conventions"]["force_bound"], "magnitude");
   EXPECT_EQ(j["measures"]["Q_F"]["relative_tolerance"], 1e-6);
+  EXPECT_GT(j["measures"]["Q_F"]["rounding_allowance"].get<double>(), 0.0);  // δ of the certified bounds
   // --explicit adds the reference method, which agrees.
   const CliResult e = RunCli("score --explicit --edges 4 '" + kFig1 + "'");
   ASSERT_EQ(e.exit_code, 0) << e.err;
