@@ -13,7 +13,12 @@
 #include <gtest/gtest.h>
 
 #include <CGAL/Cartesian_d.h>
+// Convex_hull_d is deprecated (CGAL 5.5) in favour of the Triangulation package, which builds a full
+// triangulation of the hull to get at its facets; Convex_hull_d gives the facets' exact hyperplanes
+// directly and stays in CGAL 5.x, so this oracle keeps it and silences only its header's #warning.
+#define CGAL_NO_DEPRECATION_WARNINGS
 #include <CGAL/Convex_hull_d.h>
+#undef CGAL_NO_DEPRECATION_WARNINGS
 #include <CGAL/Gmpq.h>
 
 #include <Eigen/Geometry>
