@@ -124,6 +124,7 @@ nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::S
   j["contact_stiffness"] = {{"tangential", m.robustness.contact_stiffness.tangential},
                             {"normal", m.robustness.contact_stiffness.normal}};
   j["min_force"] = m.robustness.min_force;
+  if (!m.robustness.pgr_groups.empty()) j["pgr_groups"] = m.robustness.pgr_groups;  // one PGR state per link
   j["pcr_method"] = quality::PcrMethodName(o.pcr.method);
   j["pgr_budget"] = {{"max_evaluations", o.pgr_max_evaluations}};
   return j;

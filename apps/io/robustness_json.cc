@@ -166,6 +166,16 @@ RobustnessInput ParseRobustnessFields(const json& grasp, const std::string& wher
       in.external_wrench[i] = Number(w[i], f + "[" + std::to_string(i) + "]") * (i >= 3 ? L : 1.0);
     }
   }
+  if (grasp.contains("pgr_groups")) {
+    const json& g = grasp["pgr_groups"];
+    const std::string f = Field(where, "pgr_groups");
+    GRASPQ_THROW_UNLESS(g.is_array() && static_cast<int>(g.size()) == nc, f, ": expected ", nc,
+                        " integer labels (one per contact), got ", g.dump());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      GRASPQ_THROW_UNLESS(g[i].is_number_integer(), f, "[", i, "]: expected an integer, got ", g[i].dump());
+      in.pgr_groups.push_back(g[i].get<int>());
+    }
+  }
   if (grasp.contains("pcr_method")) {
     const json& m = grasp["pcr_method"];
     GRASPQ_THROW_UNLESS(m.is_string(), Field(where, "pcr_method"), ": expected a string");
@@ -214,6 +224,7 @@ quality::RobustnessModel MakeRobustnessModel(const std::vector<quality::Contact>
   m.activated_synergies = input.activated_synergies;
   m.min_force = input.min_force;
   m.external_wrench = input.external_wrench;
+  m.pgr_groups = input.pgr_groups;
   try {
     m.Validate();
   } catch (const InputError& e) {
@@ -241,6 +252,7 @@ json RobustnessFieldsToJson(const quality::RobustnessModel& m) {
     j["contact_stiffness"] = {{"tangential", k.tangential}, {"normal", k.normal}};
   }
   j["min_force"] = m.min_force;
+  if (!m.pgr_groups.empty()) j["pgr_groups"] = m.pgr_groups;
   if (!m.external_wrench.isZero(0.0)) {
     j["external_wrench"] = std::vector<double>(m.external_wrench.data(), m.external_wrench.data() + 6);
   }

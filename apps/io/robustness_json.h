@@ -17,6 +17,7 @@
 ///   "pcr_method":          "exact" | "bicchi_cost"
 ///   "bicchi_k":            k [N] of Bicchi's cost (default 0.001)
 ///   "pgr_budget":          {"max_evaluations": n, "time_limit_s": s}
+///   "pgr_groups":          nc integer labels: contacts with the same label share one PGR contact state
 
 #include <optional>
 #include <string>
@@ -44,6 +45,7 @@ struct RobustnessInput {
   std::optional<double> bicchi_k;
   std::optional<std::int64_t> pgr_max_evaluations;
   std::optional<double> pgr_time_limit_s;
+  std::vector<int> pgr_groups;  ///< Empty: one PGR state per contact.
 };
 
 /// Parses the robustness fields of `grasp` (a JSON object). `where` names the file in messages

@@ -188,6 +188,9 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
                                                           : kinematics::ActuationSynergyMatrix(hand);
   r.activated_synergies = -1;
   r.min_force = options.min_force;
+  // One PGR contact state per hand link: a link's patch points stick, slide or detach together
+  // (3^links combinations instead of 3^contacts; docs/robustness.md "State groups").
+  r.pgr_groups = m.contact_links;
   return m;
 }
 

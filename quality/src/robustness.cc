@@ -99,6 +99,12 @@ struct Structure {
   InternalForceBasis E;
 };
 
+// The controllable internal-force basis E of a full-rank structure (the expensive part).
+void AddInternalForceBasis(const Prepared& p, const InternalForceOptions& ifo, Structure* s) {
+  const Eigen::MatrixXd JSc = s->M.transpose() * p.JS;
+  s->E = ComputeControllableInternalForces(s->Gc, s->Kc, JSc, ifo);
+}
+
 Structure BuildStructure(const Prepared& p, const std::vector<ContactState>& states,
                          const InternalForceOptions& ifo, bool need_basis = true) {
   Structure s;
@@ -141,10 +147,7 @@ Structure BuildStructure(const Prepared& p, const std::vector<ContactState>& sta
   Eigen::SelfAdjointEigenSolver<Matrix6d> seig(s.GKR.transpose() * s.GKR, Eigen::EigenvaluesOnly);
   s.sigma_max = std::sqrt(std::max(0.0, seig.eigenvalues()[5]));
   s.lambda0 = -s.GKR * p.w;
-  if (need_basis) {
-    const Eigen::MatrixXd JSc = s.M.transpose() * p.JS;
-    s.E = ComputeControllableInternalForces(s.Gc, s.Kc, JSc, ifo);
-  }
+  if (need_basis) AddInternalForceBasis(p, ifo, &s);
   return s;
 }
 
@@ -634,6 +637,8 @@ void RobustnessModel::Validate() const {
   GRASPQ_THROW_UNLESS(std::isfinite(min_force) && min_force >= 0.0,
                       "min_force: must be finite and >= 0, got ", min_force);
   GRASPQ_THROW_UNLESS(external_wrench.allFinite(), "external_wrench: not finite");
+  GRASPQ_THROW_UNLESS(pgr_groups.empty() || static_cast<long>(pgr_groups.size()) == nc, "pgr_groups: expected ",
+                      nc, " labels (one per contact) or none, got ", pgr_groups.size());
   ContactStiffnessMatrix(contacts, contact_stiffness);  // validates
 }
 
@@ -712,12 +717,35 @@ class PgrSearch {
   PgrSearch(const RobustnessModel& model, const PgrOptions& opt)
       : opt_(opt), p_(Prepare(model, opt.pcr.grasp_rank_tolerance)), start_(Clock::now()) {
     nc_ = p_.nc;
+    // State groups in order of first appearance (each contact its own group without labels).
+    std::vector<int> labels;
+    for (int i = 0; i < nc_; ++i) {
+      const int label = model.pgr_groups.empty() ? i : model.pgr_groups[static_cast<std::size_t>(i)];
+      const auto it = std::find(labels.begin(), labels.end(), label);
+      if (it == labels.end()) {
+        labels.push_back(label);
+        groups_.emplace_back();
+      }
+      groups_[static_cast<std::size_t>(std::find(labels.begin(), labels.end(), label) - labels.begin())].push_back(i);
+    }
+    ng_ = static_cast<int>(groups_.size());
+    GRASPQ_THROW_UNLESS(ng_ <= kMaxPgrGroups, "PGR: at most ", kMaxPgrGroups, " contact-state groups, got ", ng_,
+                        " (", nc_, " contacts; give RobustnessModel::pgr_groups, e.g. one group per link)");
     total_ = 1;
-    for (int i = 0; i < nc_; ++i) total_ *= 3;
+    for (int g = 0; g < ng_; ++g) total_ *= 3;
     bicchi_ = opt.pcr.method == PcrMethod::kBicchiCost;
-    // Suffix sums of the sticking Gram contributions.
-    suffix_.assign(nc_ + 1, Matrix6d::Zero());
-    for (int i = nc_ - 1; i >= 0; --i) suffix_[i] = suffix_[i + 1] + p_.gram_stick[i];
+    // Per-group Gram contributions and their suffix sums (sticking).
+    for (const auto& members : groups_) {
+      Matrix6d stick = Matrix6d::Zero(), slide = Matrix6d::Zero();
+      for (int i : members) {
+        stick += p_.gram_stick[i];
+        slide += p_.gram_slide[i];
+      }
+      group_stick_.push_back(stick);
+      group_slide_.push_back(slide);
+    }
+    suffix_.assign(ng_ + 1, Matrix6d::Zero());
+    for (int g = ng_ - 1; g >= 0; --g) suffix_[g] = suffix_[g + 1] + group_stick_[g];
     if (bicchi_ && p_.limit) {
       const BicchiV v(opt.pcr.bicchi_k);
       for (int i = 0; i < nc_; ++i) lb_v_.push_back(2.0 * v(-0.5 * (p_.fmax[i] - p_.fmin)));
@@ -737,14 +765,14 @@ class PgrSearch {
       if (opt_.warm_start && best_.status == PcrStatus::kOptimal) warm_ = best_.force_world;
       ++evaluated_;
     }
-    if (!s_full_rank(all)) {
+    if (!s_full_rank(std::vector<ContactState>(ng_, ContactState::kSticking))) {
       // Every combination is a downgrade of the all-sticking one: all rank deficient.
       pruned_rank_ = total_ - 1;
       done_ = true;
     } else if (!opt_.prune) {
       Exhaustive();
     } else {
-      std::vector<ContactState> st(nc_, ContactState::kSticking);
+      std::vector<ContactState> st(ng_, ContactState::kSticking);
       Dfs(0, Matrix6d::Zero(), kInf, &st);
       collecting_done_ = true;
       if (!stopped_) Flush();
@@ -752,7 +780,7 @@ class PgrSearch {
     }
     res.value = best_value_;
     res.best_index = best_index_;
-    res.best_combination = CombinationFromIndex(best_index_, nc_);
+    res.best_combination = ContactStates(best_index_);
     res.best = best_;
     res.evaluated = evaluated_;
     res.pruned_rank = pruned_rank_;
@@ -774,30 +802,58 @@ class PgrSearch {
     return std::chrono::duration<double>(Clock::now() - start_).count();
   }
 
-  bool s_full_rank(const std::vector<ContactState>& st) const {
+  // Per-contact states of the group combination `index`.
+  std::vector<ContactState> ContactStates(std::int64_t index) const {
+    const std::vector<ContactState> group_states = CombinationFromIndex(index, ng_);
+    std::vector<ContactState> st(static_cast<std::size_t>(nc_));
+    for (int g = 0; g < ng_; ++g) {
+      for (int i : groups_[g]) st[static_cast<std::size_t>(i)] = group_states[static_cast<std::size_t>(g)];
+    }
+    return st;
+  }
+
+  // Min over a group's contacts of their margin bounds in `state`.
+  double GroupMarginBound(int g, ContactState state) const {
+    double b = kInf;
+    for (int i : groups_[g]) b = std::min(b, MarginBound(p_, i, state));
+    return b;
+  }
+
+  // Rank test of a group combination.
+  bool s_full_rank(const std::vector<ContactState>& group_states) const {
     Matrix6d gram = Matrix6d::Zero();
-    for (int i = 0; i < nc_; ++i) {
-      if (st[i] == ContactState::kSticking) gram += p_.gram_stick[i];
-      if (st[i] == ContactState::kSliding) gram += p_.gram_slide[i];
+    for (int g = 0; g < ng_; ++g) {
+      if (group_states[g] == ContactState::kSticking) gram += group_stick_[g];
+      if (group_states[g] == ContactState::kSliding) gram += group_slide_[g];
     }
     return GramMinEigenvalue(gram) > p_.gram_threshold;
   }
 
-  // Upper bound of a leaf's value from its contact states and λ_min of its Gram matrix.
-  double LeafBound(const std::vector<ContactState>& st, double lambda_min) const {
+  // The time budget, checked every 256 calls (DFS nodes) and between batches.
+  bool TimeUp() {
+    if (opt_.time_limit_seconds <= 0.0) return false;
+    if ((++clock_calls_ & 255u) != 0 && !time_up_) return time_up_;
+    time_up_ = time_up_ || Seconds() > opt_.time_limit_seconds;
+    return time_up_;
+  }
+
+  // Upper bound of a leaf's value from its group states and λ_min of its Gram matrix.
+  double LeafBound(const std::vector<ContactState>& group_states, double lambda_min) const {
     if (bicchi_) {
       if (!p_.limit) return kInf;
       double sum = 0.0;
       int na = 0;
-      for (int i = 0; i < nc_; ++i) {
-        if (st[i] == ContactState::kDetached) continue;
-        sum += lb_v_[i];
-        ++na;
+      for (int g = 0; g < ng_; ++g) {
+        if (group_states[g] == ContactState::kDetached) continue;
+        for (int i : groups_[g]) {
+          sum += lb_v_[i];
+          ++na;
+        }
       }
       return sum > 0.0 ? na / sum : kInf;
     }
     double b = kInf;
-    for (int i = 0; i < nc_; ++i) b = std::min(b, MarginBound(p_, i, st[i]));
+    for (int g = 0; g < ng_; ++g) b = std::min(b, GroupMarginBound(g, group_states[g]));
     if (!std::isfinite(b)) return kInf;
     return b * std::sqrt(std::max(0.0, lambda_min));
   }
@@ -815,24 +871,28 @@ class PgrSearch {
     if (!stopped_) done_ = true;
   }
 
-  // Node: contacts < i assigned (st), contacts ≥ i sticking. `prefix` = Gram of the assigned part;
+  // Node: groups < i assigned (st), groups ≥ i sticking. `prefix` = Gram of the assigned part;
   // `bmin` = min margin bound over assigned active contacts.
   void Dfs(int i, const Matrix6d& prefix, double bmin, std::vector<ContactState>* st) {
     if (stopped_) return;
-    if (i == nc_) return;
+    if (i == ng_) return;
+    if (TimeUp()) {
+      Stop(PgrStatus::kTimeLimit, {}, 0);
+      return;
+    }
     for (int code = 0; code < 3; ++code) {
       if (stopped_) return;
       const ContactState s = static_cast<ContactState>(code);
       (*st)[i] = s;
       Matrix6d pre = prefix;
-      if (s == ContactState::kSticking) pre += p_.gram_stick[i];
-      if (s == ContactState::kSliding) pre += p_.gram_slide[i];
-      const double b = std::min(bmin, MarginBound(p_, i, s));
+      if (s == ContactState::kSticking) pre += group_stick_[i];
+      if (s == ContactState::kSliding) pre += group_slide_[i];
+      const double b = std::min(bmin, GroupMarginBound(i, s));
       std::int64_t subtree = 1;
-      for (int k = i + 1; k < nc_; ++k) subtree *= 3;
+      for (int k = i + 1; k < ng_; ++k) subtree *= 3;
       const bool is_all_stick_node = s == ContactState::kSticking;  // same node as the parent
       double lmin = 0.0;
-      if (!is_all_stick_node || i == nc_ - 1) {
+      if (!is_all_stick_node || i == ng_ - 1) {
         lmin = GramMinEigenvalue(pre + suffix_[i + 1]);
         if (!(lmin > p_.gram_threshold)) {
           pruned_rank_ += subtree;  // rank deficiency is inherited by every downgrade
@@ -844,10 +904,10 @@ class PgrSearch {
           double bs = b;
           if (!std::isfinite(bs)) {
             bs = -kInf;
-            for (int k = i + 1; k < nc_; ++k) {
-              bs = std::max(bs, MarginBound(p_, k, ContactState::kSliding));
+            for (int k = i + 1; k < ng_; ++k) {  // ≥ the min over an active group's contacts
+              for (int c : groups_[k]) bs = std::max(bs, MarginBound(p_, c, ContactState::kSliding));
             }
-            if (i + 1 == nc_) bs = -kInf;  // no active contact at all (rank check caught it)
+            if (i + 1 == ng_) bs = -kInf;  // no active contact at all (rank check caught it)
             if (!p_.limit) bs = kInf;
           }
           const double ub = bs * std::sqrt(std::max(0.0, lmin));
@@ -857,7 +917,7 @@ class PgrSearch {
           }
         }
       }
-      if (i == nc_ - 1) {
+      if (i == ng_ - 1) {
         const std::int64_t idx = CombinationIndex(*st);
         if (idx != 0) {
           chunk_.push_back({idx, LeafBound(*st, lmin)});
@@ -886,6 +946,7 @@ class PgrSearch {
         return;
       }
       if (opt_.time_limit_seconds > 0.0 && Seconds() > opt_.time_limit_seconds) {
+        time_up_ = true;
         Stop(PgrStatus::kTimeLimit, leaves, pos);
         return;
       }
@@ -908,8 +969,9 @@ class PgrSearch {
           pruned[k] = 1;
           return;
         }
-        const std::vector<ContactState> st = CombinationFromIndex(leaf.index, nc_);
-        const Structure s = BuildStructure(p_, st, opt_.pcr.internal_forces);
+        const std::vector<ContactState> st = ContactStates(leaf.index);
+        // The basis E only after the bound prune below (it is the expensive part of the structure).
+        Structure s = BuildStructure(p_, st, opt_.pcr.internal_forces, /*need_basis=*/false);
         if (!s.full_rank) {
           out[k] = EvaluateStructure(p_, s, opt_.pcr, warm_);
           solved[k] = 2;  // rank deficient (exhaustive mode)
@@ -923,6 +985,7 @@ class PgrSearch {
             return;
           }
         }
+        AddInternalForceBasis(p_, opt_.pcr.internal_forces, &s);
         out[k] = EvaluateStructure(p_, s, opt_.pcr, warm_);
         solved[k] = 1;
       });
@@ -959,6 +1022,11 @@ class PgrSearch {
   Prepared p_;
   Clock::time_point start_;
   int nc_ = 0;
+  int ng_ = 0;                                  // state groups
+  std::vector<std::vector<int>> groups_;        // contacts of each group, in contact order
+  std::vector<Matrix6d> group_stick_, group_slide_;
+  unsigned clock_calls_ = 0;
+  bool time_up_ = false;
   std::int64_t total_ = 0;
   bool bicchi_ = false;
   std::vector<Matrix6d> suffix_;
@@ -978,8 +1046,6 @@ class PgrSearch {
 
 PgrResult ComputePgr(const RobustnessModel& model, const PgrOptions& options) {
   options.Validate();
-  GRASPQ_THROW_UNLESS(model.contacts.size() <= 30, "PGR: at most 30 contacts, got ",
-                      model.contacts.size());
   PgrSearch search(model, options);
   return search.Run();
 }

@@ -1,6 +1,8 @@
 // End-to-end runs of `graspq plan`: output format, re-scoring with `graspq score`, errors, determinism.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -106,6 +108,31 @@ TEST(PlanCli, FailedCandidatesAreListedWithScoreableReproducersAndExitThree) {
   const json clean = json::parse(ok.out);
   EXPECT_EQ(clean["result"], "completed");
   EXPECT_TRUE(clean["failures"].empty());
+}
+
+TEST(PlanCli, PgrObjectiveOnTheAnthropomorphicHandAndTheMugWithOneStatePerLink) {
+  // PGR combinations range over one contact state per hand link (3^links, not 3^contacts: the hand's
+  // patch points could exceed any 3^nc budget); the grasp document carries pgr_groups, so `graspq
+  // score` reproduces the planner's PGR.
+  const auto r = RunCli("plan " + Hand("anthropomorphic20") +
+                        " --object mug --objective pgr --samples 64 --grasps 1 --no-approach --no-refine --seed 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["result"], "completed");
+  ASSERT_FALSE(doc["grasps"].empty()) << doc["message"];
+  for (const json& g : doc["grasps"]) {
+    std::set<std::string> links;
+    for (const json& c : g["hand_contacts"]) links.insert(c["link"].get<std::string>());
+    const json& pgr = g["measures"]["PGR"];
+    EXPECT_EQ(pgr["status"], "optimal");
+    EXPECT_EQ(pgr["total"].get<double>(), std::pow(3.0, static_cast<double>(links.size())));
+    ASSERT_EQ(g["grasp"]["pgr_groups"].size(), g["hand_contacts"].size());
+    const std::string grasp_file = test_support::ScratchDir() + "plan_cli_pgr_grasp.json";
+    std::ofstream(grasp_file) << g["grasp"].dump();
+    const auto s = RunCli("score '" + grasp_file + "'");
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    EXPECT_EQ(json::parse(s.out)["measures"]["PGR"]["value"].get<double>(), pgr["value"].get<double>());
+  }
 }
 
 TEST(PlanCli, SameSeedSameGraspsWhateverTheThreads) {

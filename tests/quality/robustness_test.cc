@@ -607,6 +607,77 @@ TEST(Pgr, ResultIndependentOfThreadsAndBudgetIsHonest) {
   EXPECT_NEAR(ComputeCombinationPcr(m, c.best_combination).value, c.value, 1e-7 * (1 + c.value));
 }
 
+TEST(Pgr, StateGroupsEqualBruteForceOverTheGroupCombinations) {
+  // Contacts with the same pgr_groups label share one state: PGR = max over the 3^groups expanded
+  // combinations of their PCR (brute force with ComputeCombinationPcr), ≤ the ungrouped PGR.
+  int nontrivial = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    RandomGraspSpec spec;
+    spec.nc = 5 + seed % 2;  // 5..6 contacts in 3 groups
+    spec.nq = 8;
+    spec.nz = seed % 3 == 0 ? -1 : 3;
+    RobustnessModel m = RandomGrasp(7000 + seed, spec);
+    m.pgr_groups.clear();
+    for (int i = 0; i < spec.nc; ++i) m.pgr_groups.push_back(10 * (i % 3));  // labels need not be 0..g-1
+    const PgrResult grouped = ComputePgr(m);
+    ASSERT_EQ(grouped.status, PgrStatus::kOptimal);
+    EXPECT_EQ(grouped.total, 27);
+    EXPECT_EQ(grouped.evaluated + grouped.pruned_rank + grouped.pruned_bound, grouped.total);
+    double brute = 0.0;
+    for (std::int64_t idx = 0; idx < 27; ++idx) {
+      const std::vector<ContactState> g = CombinationFromIndex(idx, 3);
+      std::vector<ContactState> st;
+      for (int i = 0; i < spec.nc; ++i) st.push_back(g[static_cast<std::size_t>(i % 3)]);
+      brute = std::max(brute, ComputeCombinationPcr(m, st).value);
+    }
+    EXPECT_NEAR(grouped.value, brute, 1e-7 * std::max(1e-9, brute)) << "seed " << seed;
+    ASSERT_EQ(grouped.best_combination.size(), static_cast<std::size_t>(spec.nc));
+    for (int i = 3; i < spec.nc; ++i) EXPECT_EQ(grouped.best_combination[i], grouped.best_combination[i - 3]);
+    RobustnessModel ungrouped = m;
+    ungrouped.pgr_groups.clear();
+    EXPECT_LE(grouped.value, ComputePgr(ungrouped).value * (1 + 1e-9));
+    nontrivial += grouped.value > 0;
+  }
+  EXPECT_GE(nontrivial, 6);
+}
+
+TEST(Pgr, ManyContactsInFewGroupsAndTheTimeBudget) {
+  // 40 contacts (was refused above 30) in 8 groups: 3^8 combinations.
+  RandomGraspSpec spec;
+  spec.nc = 40;
+  spec.nq = 12;
+  spec.nz = 4;
+  RobustnessModel m = RandomGrasp(99, spec);
+  for (int i = 0; i < spec.nc; ++i) m.pgr_groups.push_back(i / 5);
+  PgrOptions o;
+  o.max_evaluations = 50;
+  const PgrResult r = ComputePgr(m, o);
+  EXPECT_EQ(r.total, 6561);
+  EXPECT_LE(r.evaluated, 50);
+  EXPECT_EQ(r.evaluated + r.pruned_rank + r.pruned_bound + r.unexplored, r.total);
+  EXPECT_EQ(r.best_combination.size(), 40u);
+  EXPECT_NEAR(ComputeCombinationPcr(m, r.best_combination).value, r.value, 1e-7 * (1 + r.value));
+  // Without groups 40 contacts exceed kMaxPgrGroups: a clear InputError, not an overflow.
+  RobustnessModel ungrouped = m;
+  ungrouped.pgr_groups.clear();
+  try {
+    ComputePgr(ungrouped, o);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 39 contact-state groups, got 40"), std::string::npos) << e.what();
+  }
+  RobustnessModel bad = m;
+  bad.pgr_groups.pop_back();
+  EXPECT_THROW(ComputePgr(bad), InputError);
+  // A time budget far below the search's cost stops with the best so far (a status, not an error).
+  PgrOptions t;
+  t.time_limit_seconds = 1e-6;
+  const PgrResult q = ComputePgr(m, t);
+  EXPECT_EQ(q.status, PgrStatus::kTimeLimit);
+  EXPECT_GT(q.unexplored, 0);
+  EXPECT_GE(q.value, 0.0);
+}
+
 TEST(Pgr, ThreeContactsCannotDetach) {
   RobustnessModel m = TripodModel(0.5, 10.0, 1.0);
   const PgrResult r = ComputePgr(m);

@@ -47,6 +47,10 @@ struct RobustnessModel {
   Vector6d external_wrench = Vector6d::Zero();
   /// Include the force-magnitude margin d_max = f_max − ‖f‖. When false, PCR can be unbounded.
   bool limit_force_magnitude = true;
+  /// PGR state groups: empty (every contact has its own state), or one label per contact; contacts with
+  /// the same label (e.g. the patch points of one link) share one contact state in the PGR search,
+  /// which then ranges over 3^groups combinations (a subset of the 3^nc: the PGR is ≤ the ungrouped one).
+  std::vector<int> pgr_groups;
 
   /// Throws InputError naming the field: contacts (Contact::Validate), J shape (3·nc rows), Kq shape and
   /// SPD, Ks (ContactStiffnessMatrix), nz outside [0, columns of S], S rows ≠ nq, f_min < 0, ρ ≤ 0,
@@ -206,7 +210,7 @@ struct PgrResult {
   std::vector<ContactState> best_combination;
   std::int64_t best_index = 0;
   PcrResult best;  ///< Its PCR evaluation.
-  std::int64_t total = 0;          ///< 3^nc.
+  std::int64_t total = 0;          ///< 3^groups (3^nc without RobustnessModel::pgr_groups).
   std::int64_t evaluated = 0;      ///< Combinations whose PCR was computed.
   std::int64_t pruned_rank = 0;    ///< Skipped because rank(G_c) < 6 (lattice pruning included).
   std::int64_t pruned_bound = 0;   ///< Skipped because an upper bound was below the best value.
@@ -217,9 +221,15 @@ struct PgrResult {
   double seconds = 0.0;  ///< Wall time.
 };
 
-/// PGR (eq. (19)) by a pruned best-first search over the 3^nc combinations; see docs/robustness.md
-/// for the bounds and why they are valid. Throws InputError on invalid input; nc ≤ 30.
+/// PGR (eq. (19)) by a pruned best-first search over the 3^g combinations of the g state groups
+/// (RobustnessModel::pgr_groups; g = nc without groups); see docs/robustness.md for the bounds and why
+/// they are valid. Combinations are indexed over the groups (best_index; best_combination is per
+/// contact). The time budget is checked during the whole search. Throws InputError on invalid input
+/// and when g > kMaxPgrGroups.
 PgrResult ComputePgr(const RobustnessModel& model, const PgrOptions& options = {});
+
+/// Most state groups ComputePgr accepts (3^39 < 2^63 indexes the combinations).
+inline constexpr int kMaxPgrGroups = 39;
 
 /// Index of a combination in permn order (contact 0 most significant, state codes 0/1/2).
 std::int64_t CombinationIndex(const std::vector<ContactState>& states);
