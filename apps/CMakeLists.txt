@@ -9,6 +9,7 @@ add_library(graspq_app_io STATIC
   io/grasp_json.cc
   io/robustness_json.cc
   io/uncertainty_json.cc
+  io/reproducer.cc
 )
 target_include_directories(graspq_app_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app_io PUBLIC cxx_std_17)
@@ -31,6 +32,7 @@ add_library(graspq_app STATIC
   commands/rank_output.cc
   commands/rank_records.cc
   io/candidates_json.cc
+  io/planner_reproducer.cc
   commands/plan.cc
   commands/plan_request.cc
   io/plan_json.cc

@@ -225,7 +225,7 @@ const std::vector<std::string>& RobustnessFieldNames() {
   static const std::vector<std::string> fields{
       "hand_jacobian",     "synergies", "activated_synergies", "joint_stiffness",
       "contact_stiffness", "min_force", "external_wrench",     "pcr_method",
-      "bicchi_k",          "pgr_budget"};
+      "bicchi_k",          "pgr_budget", "pgr_groups"};
   return fields;
 }
 
@@ -581,7 +581,7 @@ nlohmann::json QualityResultToJson(const quality::EpsilonResult& r) {
             {"hull_vertices", r.hull_vertices},
             {"hull_facets", r.hull_facets},
             {"rank", r.rank},
-            {"relative_tolerance", r.relative_tolerance},
+            {"relative_tolerance", r.relative_tolerance}, {"rounding_allowance", r.rounding_allowance},
             {"seconds", r.seconds},
             {"method", "support_function"},
             {"wrench_space", quality::ToString(r.space)},

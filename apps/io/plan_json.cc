@@ -8,6 +8,8 @@
 #include "commands/tool_frame.h"
 #include "graspq/common/version.h"
 #include "io/grasp_json.h"
+#include "io/planner_reproducer.h"
+#include "io/reproducer.h"
 
 namespace graspq::app {
 namespace {
@@ -122,6 +124,7 @@ nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::S
   j["contact_stiffness"] = {{"tangential", m.robustness.contact_stiffness.tangential},
                             {"normal", m.robustness.contact_stiffness.normal}};
   j["min_force"] = m.robustness.min_force;
+  if (!m.robustness.pgr_groups.empty()) j["pgr_groups"] = m.robustness.pgr_groups;  // one PGR state per link
   j["pcr_method"] = quality::PcrMethodName(o.pcr.method);
   j["pgr_budget"] = {{"max_evaluations", o.pgr_max_evaluations}};
   return j;
@@ -157,6 +160,8 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
       {"graspq_version", kVersion},
       {"command", "plan"},
       {"status", planner::PlanStatusName(r.status)},
+      {"result", CompletionName(!r.failures.empty())},  // failures stay local (docs/planner.md)
+      {"failures", PlannerFailuresJson(r.failures)},
       {"message", message},
       {"problem",
        {{"hand", {{"name", in.hand.name}, {"urdf", in.hand_arg}, {"sidecar", in.hand.sidecar_path}}},
@@ -213,6 +218,7 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
        {{"samples", s.samples},
         {"approach_samples", s.approach_samples},
         {"accepted", s.accepted},
+        {"numerical_failures", s.numerical_failures},
         {"rejections", rejections},
         {"batches", s.batches},
         {"stop_reason", s.stop_reason},

@@ -17,6 +17,7 @@
 ///   "pcr_method":          "exact" | "bicchi_cost"
 ///   "bicchi_k":            k [N] of Bicchi's cost (default 0.001)
 ///   "pgr_budget":          {"max_evaluations": n, "time_limit_s": s}
+///   "pgr_groups":          nc integer labels: contacts with the same label share one PGR contact state
 
 #include <optional>
 #include <string>
@@ -44,6 +45,7 @@ struct RobustnessInput {
   std::optional<double> bicchi_k;
   std::optional<std::int64_t> pgr_max_evaluations;
   std::optional<double> pgr_time_limit_s;
+  std::vector<int> pgr_groups;  ///< Empty: one PGR state per contact.
 };
 
 /// Parses the robustness fields of `grasp` (a JSON object). `where` names the file in messages
@@ -59,6 +61,12 @@ quality::RobustnessModel MakeRobustnessModel(const std::vector<quality::Contact>
                                              const Eigen::Vector3d& reference_point,
                                              double torque_scale, const RobustnessInput& input,
                                              const std::string& where);
+
+/// The robustness fields of `model` in the form ParseRobustnessFields reads (SI units, "length_unit" m):
+/// hand_jacobian, synergies and activated_synergies (when S is given), joint_stiffness (when given),
+/// contact_stiffness (uniform, per contact or full), min_force, external_wrench (when non-zero). The
+/// contacts, c and ρ are the grasp document's (GraspToJson). For reproducer files.
+nlohmann::json RobustnessFieldsToJson(const quality::RobustnessModel& model);
 
 /// {"value", "method", "status", "min_margin_N", "sigma_max_GKR", "internal_force_dimension",
 ///  "active_constraints": [{"contact", "margin", "value_N"}], "force_world_N": [[fx,fy,fz] per contact],
