@@ -30,6 +30,13 @@ struct LpSolution {
   Eigen::VectorXd x;         ///< cols; the solver's primal point.
   Eigen::VectorXd row_dual;  ///< rows; multipliers π with c − Aᵀπ ≤ 0 at an optimum (maximise).
   double objective = 0.0;    ///< cᵀx as reported by the solver.
+  /// The vertex and multipliers of the solver's final basis recomputed in double from the
+  /// constraint data (LU with partial pivoting and one step of iterative refinement): GLPK's own
+  /// values are only accurate to its feasibility tolerances (~1e-9 relative), which would keep the
+  /// Q_ε loop from closing its certified gap (issue 22's hang). Empty when the basis could not be
+  /// recovered (no optimum, or a singular basis matrix).
+  Eigen::VectorXd polished_x;         ///< cols.
+  Eigen::VectorXd polished_row_dual;  ///< rows.
 };
 
 /// A warm-started simplex on fixed constraints.

@@ -1,7 +1,10 @@
 #include <glpk.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
+
+#include <Eigen/LU>
 
 #include "graspq/common/error.h"
 #include "lp.h"
@@ -13,7 +16,77 @@ struct LpSolver::Impl {
   int rows = 0;
   int cols = 0;
   glp_smcp parm{};
+  LpConstraints k;  // the unscaled data, for polishing
 };
+
+namespace {
+
+// Recomputes the vertex and multipliers of GLPK's final basis in double from the unscaled data.
+// Variables are the structural x_j (bounds [0, ∞)) and the auxiliary r_i = A_i x (bounds
+// [lo_i, hi_i]); the equations are A x − r = 0. A nonbasic variable sits at the bound GLPK reports
+// (NL lower, NU upper, NS fixed, NF free at 0); the rows basic variables solve B z_B = −N z_N, and
+// the multipliers solve Bᵀπ = c_B (cost 0 on the auxiliaries), so that d = c − Aᵀπ is 0 on basic
+// columns and π_i = 0 on basic rows (GLPK's sign convention for row duals). Returns false if the
+// basis is not square or its matrix is singular.
+bool PolishBasis(glp_prob* p, const LpConstraints& k, const Eigen::VectorXd& c, LpSolution* out) {
+  const auto rows = static_cast<Eigen::Index>(k.A.rows());
+  const auto cols = static_cast<Eigen::Index>(k.A.cols());
+  std::vector<Eigen::Index> basic;  // variable indices: j < cols structural, cols + i auxiliary
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(cols + rows);
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    const int stat = glp_get_col_stat(p, static_cast<int>(j) + 1);
+    if (stat == GLP_BS) basic.push_back(j);
+    else if (stat == GLP_NU) return false;  // x has no upper bound
+  }
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const int stat = glp_get_row_stat(p, static_cast<int>(i) + 1);
+    if (stat == GLP_BS) basic.push_back(cols + i);
+    else if (stat == GLP_NL || stat == GLP_NS) z[cols + i] = k.lo[i];
+    else if (stat == GLP_NU) z[cols + i] = k.hi[i];
+    if (!std::isfinite(z[cols + i])) return false;
+  }
+  if (static_cast<Eigen::Index>(basic.size()) != rows) return false;
+  if (rows == 0) {
+    out->polished_x = Eigen::VectorXd::Zero(cols);
+    out->polished_row_dual = Eigen::VectorXd::Zero(0);
+    return true;
+  }
+  auto column = [&](Eigen::Index v) -> Eigen::VectorXd {  // column of [A, −I]
+    if (v < cols) return k.A.col(v);
+    return -Eigen::VectorXd::Unit(rows, v - cols);
+  };
+  Eigen::MatrixXd B(rows, rows);
+  Eigen::VectorXd cb(rows);
+  for (Eigen::Index b = 0; b < rows; ++b) {
+    B.col(b) = column(basic[static_cast<std::size_t>(b)]);
+    cb[b] = basic[static_cast<std::size_t>(b)] < cols ? c[basic[static_cast<std::size_t>(b)]] : 0.0;
+  }
+  // rhs = −N z_N: only nonbasic auxiliaries are non-zero (nonbasic structurals sit at 0).
+  Eigen::VectorXd rhs = z.tail(rows);
+  for (Eigen::Index b = 0; b < rows; ++b) {
+    const Eigen::Index v = basic[static_cast<std::size_t>(b)];
+    if (v >= cols) rhs[v - cols] = 0.0;
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(B);
+  const double rcond = lu.rcond();
+  if (!(rcond > 1e3 * std::numeric_limits<double>::epsilon())) return false;
+  Eigen::VectorXd zb = lu.solve(rhs);
+  zb += lu.solve(rhs - B * zb);  // one step of iterative refinement
+  const Eigen::MatrixXd Bt = B.transpose();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lut(Bt);
+  Eigen::VectorXd pi = lut.solve(cb);
+  pi += lut.solve(cb - Bt * pi);
+  if (!zb.allFinite() || !pi.allFinite()) return false;
+  out->polished_x = Eigen::VectorXd::Zero(cols);
+  for (Eigen::Index b = 0; b < rows; ++b) {
+    const Eigen::Index v = basic[static_cast<std::size_t>(b)];
+    if (v < cols) out->polished_x[v] = zb[b];
+  }
+  out->polished_row_dual = pi;
+  return true;
+}
+
+}  // namespace
 
 LpSolver::LpSolver(const LpConstraints& k) : impl_(std::make_unique<Impl>()) {
   const auto rows = static_cast<int>(k.A.rows());
@@ -22,6 +95,7 @@ LpSolver::LpSolver(const LpConstraints& k) : impl_(std::make_unique<Impl>()) {
   glp_term_out(GLP_OFF);  // the library never prints (GLPK's terminal output is per thread)
   impl_->rows = rows;
   impl_->cols = cols;
+  impl_->k = k;
   glp_prob* p = glp_create_prob();
   impl_->prob = p;
   glp_set_obj_dir(p, GLP_MAX);
@@ -42,9 +116,15 @@ LpSolver::LpSolver(const LpConstraints& k) : impl_(std::make_unique<Impl>()) {
   std::vector<int> ia{0};
   std::vector<int> ja{0};
   std::vector<double> ar{0.0};
+  // Entries below kDropRelative of their row's largest are rounding residues (cos(π/2)·μ = 3e-18
+  // in a cone edge) and are not given to GLPK: they made its scaling ratio 1e17 and its primal
+  // simplex loop on "numerical instability" without end (issue 22's hang). Only the solver's copy
+  // loses them; the polished point and every bound use the exact data.
+  constexpr double kDropRelative = 1e-12;
   for (int r = 0; r < rows; ++r) {
+    const double row_max = k.A.row(r).cwiseAbs().maxCoeff();
     for (int c = 0; c < cols; ++c) {
-      if (k.A(r, c) != 0.0) {
+      if (std::abs(k.A(r, c)) > kDropRelative * row_max) {
         ia.push_back(r + 1);
         ja.push_back(c + 1);
         ar.push_back(k.A(r, c));
@@ -57,11 +137,11 @@ LpSolver::LpSolver(const LpConstraints& k) : impl_(std::make_unique<Impl>()) {
   glp_init_smcp(&impl_->parm);
   impl_->parm.msg_lev = GLP_MSG_OFF;
   impl_->parm.presolve = GLP_OFF;  // keeps the basis between solves (warm start)
-  // Tight primal/dual feasibility tolerances (GLPK's default 1e-7 would let the primal point violate
-  // rows by 1e-7 relative; the caller scales it into the rows, which would cost that much of Q's
-  // lower bound and keep the Q_ε loop from meeting its 1e-9 tolerance).
-  impl_->parm.tol_bnd = 1e-12;
-  impl_->parm.tol_dj = 1e-12;
+  // GLPK's default feasibility tolerances (1e-7): its values are polished from the final basis
+  // afterwards (PolishBasis), which is what makes the support points tight. The iteration limit
+  // makes any stall of the simplex a failed solve (LpStatus::kFailed), which callers bound without
+  // the LP, instead of a hang.
+  impl_->parm.it_lim = 50 * (rows + cols) + 1000;
 }
 
 LpSolver::~LpSolver() {
@@ -98,6 +178,10 @@ LpSolution LpSolver::Solve(const Eigen::VectorXd& c) {
   out.row_dual.resize(impl_->rows);
   for (int r = 0; r < impl_->rows; ++r) out.row_dual[r] = glp_get_row_dual(p, r + 1);
   out.objective = glp_get_obj_val(p);
+  if (!PolishBasis(p, impl_->k, c, &out)) {
+    out.polished_x.resize(0);
+    out.polished_row_dual.resize(0);
+  }
   return out;
 }
 

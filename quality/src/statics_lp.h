@@ -38,6 +38,8 @@ class StaticsLp {
   // Dual bound of multipliers pi after making them dual feasible (repair with y0_).
   double DualBound(Eigen::VectorXd pi, const Eigen::VectorXd& c) const;
   void ClampSigns(Eigen::VectorXd* pi) const;
+  // `candidate` clipped to λ ≥ 0 and scaled towards 0 into every inequality row.
+  Eigen::VectorXd FeasiblePoint(const Eigen::VectorXd& candidate) const;
 
   LpConstraints k_;
   std::mutex mutex_;

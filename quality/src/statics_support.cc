@@ -44,15 +44,25 @@ StaticsLp::StaticsLp(LpConstraints constraints) : k_(std::move(constraints)), so
   if (s.status == LpStatus::kUnbounded) return;
   GRASPQ_DEMAND(s.status == LpStatus::kOptimal,
                 "statics LP: max sum of coefficients failed on a feasible set (lambda = 0)");
-  y0_ = s.row_dual;
-  ClampSigns(&y0_);
-  a0_ = k_.A.transpose() * y0_;
   // At an optimum of max 1ᵀλ the reduced costs 1 − (Aᵀπ)_j are ≤ 0, so (Aᵀπ)_j ≥ 1 up to rounding.
-  GRASPQ_DEMAND(a0_.size() == 0 || a0_.minCoeff() > 0.5,
-                "statics LP: the boundedness certificate has a column activity ", a0_.minCoeff(),
+  // Of the polished and GLPK's multipliers, keep the ones with the larger smallest activity.
+  double best = -kInf;
+  for (const Eigen::VectorXd* pi : {&s.polished_row_dual, &s.row_dual}) {
+    if (pi->size() != k_.A.rows()) continue;
+    Eigen::VectorXd y = *pi;
+    ClampSigns(&y);
+    const Eigen::VectorXd a = k_.A.transpose() * y;
+    const double least = a.size() > 0 ? a.minCoeff() : kInf;
+    if (least > best) {
+      best = least;
+      y0_ = y;
+      a0_ = a;
+    }
+  }
+  GRASPQ_DEMAND(best > 0.5, "statics LP: the boundedness certificate has a column activity ", best,
                 " (expected >= 1)");
   bounded_ = true;
-  coefficient_bound_ = DualBound(s.row_dual, Eigen::VectorXd::Ones(cols));
+  coefficient_bound_ = DualBound(y0_, Eigen::VectorXd::Ones(cols));
 }
 
 void StaticsLp::ClampSigns(Eigen::VectorXd* pi) const {
@@ -115,21 +125,41 @@ CertifiedSupport StaticsLp::Solve(const Eigen::VectorXd& c) {
     out.upper = DualBound(Eigen::VectorXd::Zero(k_.A.rows()), c);
     return out;
   }
-  // Primal point: clip to λ ≥ 0, then scale towards 0 (feasible, since lo ≤ 0 ≤ hi) until every
-  // inequality row holds up to the rounding of its activity.
-  Eigen::VectorXd x = s.x.cwiseMax(0.0);
+  // Candidates: the basis recomputed in double (LpSolution::polished_x, accurate to rounding) and
+  // GLPK's own values (accurate to its tolerances). The point kept is the better feasible one, the
+  // bound the smaller certified one.
+  out.upper = DualBound(s.row_dual, c);
+  double best = -kInf;
+  for (const Eigen::VectorXd* candidate : {&s.polished_x, &s.x}) {
+    if (candidate->size() != cols) continue;
+    const Eigen::VectorXd x = FeasiblePoint(*candidate);
+    const double value = c.dot(x);
+    if (value > best) {
+      best = value;
+      out.x = x;
+    }
+  }
+  if (s.polished_row_dual.size() == k_.A.rows())
+    out.upper = std::min(out.upper, DualBound(s.polished_row_dual, c));
+  out.upper = std::max(out.upper, best);
+  return out;
+}
+
+Eigen::VectorXd StaticsLp::FeasiblePoint(const Eigen::VectorXd& candidate) const {
+  // Clip to λ ≥ 0, then scale towards 0 (feasible, since lo ≤ 0 ≤ hi) until every inequality row
+  // holds up to the rounding of its activity (a few ulps of Σ|a_rj|·λ_j).
+  const Eigen::VectorXd x = candidate.cwiseMax(0.0);
   const Eigen::VectorXd act = k_.A * x;
   const Eigen::VectorXd mag = k_.A.cwiseAbs() * x;
+  const double ops = static_cast<double>(k_.A.cols() + 2);
   double scale = 1.0;
   for (Eigen::Index r = 0; r < act.size(); ++r) {
     if (IsEquality(k_, r)) continue;
-    const double tol = 1e-12 * mag[r];
-    if (act[r] > k_.hi[r] + tol) scale = std::min(scale, k_.hi[r] / act[r]);
-    if (act[r] < k_.lo[r] - tol) scale = std::min(scale, k_.lo[r] / act[r]);
+    const double tol = 2.0 * ops * kEps * mag[r];
+    if (act[r] > k_.hi[r] + tol) scale = std::min(scale, k_.hi[r] / (act[r] + tol));
+    if (act[r] < k_.lo[r] - tol) scale = std::min(scale, k_.lo[r] / (act[r] - tol));
   }
-  out.x = scale * x;
-  out.upper = std::max(DualBound(s.row_dual, c), c.dot(out.x));
-  return out;
+  return scale * x;
 }
 
 bool StaticsLp::ColumnsBounded(const std::vector<int>& cols) {

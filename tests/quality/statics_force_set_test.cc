@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -388,6 +390,79 @@ TEST(StaticsForceSet, SupportIsCertified) {
     const double h = EvaluateSupport(model, u, &p);
     EXPECT_GE(h, u.dot(p) - 1e-15 * model.scale);
     EXPECT_LE(h - u.dot(p), 1e-9 * model.scale);  // the bound is tight at an LP optimum
+  }
+}
+
+// Issue 22's hang (notes/22.md): three contacts on one group of three joints (every contact moves
+// every joint, the third joint unlimited), 30 N caps; `graspq score` never finished. The cause was
+// one glp_simplex call that never returned: a cone edge's rounding residue (cos(π/2)·μ = 3e-18 in a joint-torque row) made GLPK's scaling ratio 3e17 and its primal
+// simplex loop on "numerical instability". Now such residues stay out of GLPK's copy, solves have an
+// iteration limit, and the basis is polished in double: ~20 queries, milliseconds.
+Grasp ThreeContactsOneGroupCaps30N() {
+  Grasp grasp;
+  const std::vector<Eigen::Vector3d> p = {{0.03, 0, 0}, {-0.03, 0.01, 0}, {0, -0.03, 0.01}};
+  const std::vector<Eigen::Vector3d> n = {{-1, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  HandStatics s;
+  Eigen::MatrixXd J(9, 3);
+  J << 0, -0.03, 0.01, 0.05, 0, 0.02, 0, 0.01, 0.04,  //
+      0.02, 0, 0, 0, 0.04, 0.01, 0.01, 0.02, 0.03,    //
+      0.03, 0.01, 0, 0, 0.02, 0.05, 0.04, 0, 0.01;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    Contact c;
+    c.p_WC = p[i];
+    c.n_WC = n[i];
+    c.friction = 0.5;
+    c.finger = std::string(1, static_cast<char>('a' + i));
+    c.link = c.finger + "1";
+    grasp.contacts.push_back(c);
+    s.jacobians.push_back(J.middleRows(3 * i, 3));
+    centroid += p[i] / 3.0;
+  }
+  double radius = 0.0;
+  for (const Eigen::Vector3d& q : p) radius = std::max(radius, (q - centroid).norm());
+  grasp.reference_point = centroid;  // the grasp file's defaults (no object)
+  grasp.torque_radius = radius;
+  s.joint_torque_limits = Eigen::Vector3d(1.0, 0.8, kInf);
+  s.contact_caps = Eigen::Vector3d::Constant(30.0);
+  grasp.force_limits = ForceLimitModel::kStatics;
+  grasp.statics = s;
+  return grasp;
+}
+
+TEST(StaticsForceSet, ThreeContactsOneGroupCaps30NConverges) {
+  const Grasp grasp = ThreeContactsOneGroupCaps30N();
+  for (WrenchSpace space : {WrenchSpace::kS, WrenchSpace::kF, WrenchSpace::kU}) {
+    const WrenchSpaceModel model = BuildWrenchSpace(grasp, space);
+    // Every support point is within rounding of its certified value (the cause of the hang).
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int t = 0; t < 100; ++t) {
+      Vector6d u;
+      for (int k = 0; k < 6; ++k) u[k] = g(rng);
+      u.normalize();
+      Vector6d point;
+      const double h = EvaluateSupport(model, u, &point);
+      EXPECT_GE(h, u.dot(point) - 1e-15 * model.scale);
+      EXPECT_LE(h - u.dot(point), 1e-12 * model.scale) << ToString(space) << " query " << t;
+    }
+    const EpsilonResult r = ComputeEpsilon(model);
+    EXPECT_TRUE(r.converged) << ToString(space) << ": " << ToString(r.status) << " after "
+                             << r.support_queries << " queries";
+    EXPECT_LT(r.support_queries, 2000) << ToString(space);
+    EXPECT_LE(r.lower, r.upper);
+    // A query budget ends the loop with an honest status and bounds that still hold.
+    for (int budget : {13, 16}) {
+      EpsilonOptions options;
+      options.max_support_queries = budget;
+      const EpsilonResult cut = ComputeEpsilon(model, options);
+      EXPECT_FALSE(cut.converged) << budget;
+      EXPECT_TRUE(cut.status == EpsilonStatus::kForceClosure ||
+                  cut.status == EpsilonStatus::kUndecided)
+          << ToString(cut.status);
+      EXPECT_LE(cut.lower, r.upper) << budget;
+      EXPECT_GE(cut.upper, r.lower) << budget;
+    }
   }
 }
 

@@ -9,8 +9,9 @@
 ///   S = conv ∪_i W_i^alone (one contact loaded at a time under the hand's statics),
 /// so that S ⊆ U ⊆ F, and splitting a contact into coincident copies changes none of them.
 /// Supports are small LPs (GLPK, behind src/lp.h), one per group and query, certified:
-///  - the support point is the LP's primal point clipped to λ ≥ 0 and scaled into every inequality
-///    (equality rows, from adaptive transmissions, hold up to rounding of the LP's basis solve);
+///  - the support point is the vertex of the LP's optimal basis recomputed in double, clipped to
+///    λ ≥ 0 and scaled into every inequality (equality rows, from adaptive transmissions, hold up
+///    to rounding of that basis solve);
 ///  - the value is a dual bound Σ_r π_r·bound_r for multipliers π repaired to be dual feasible with a
 ///    per-group certificate of boundedness, so it is never below the true support.
 /// Linear cones and hard-finger contacts only.
