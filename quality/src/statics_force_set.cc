@@ -57,6 +57,39 @@ struct Group {
   Eigen::MatrixXd torques;          // |joints| × cols: joint torque per unit coefficient
 };
 
+// Appends the per-link caps (force_limits.h, HandStatics::contact_caps) to a group's rows.
+internal::LpConstraints AddCaps(internal::LpConstraints k, const Group& g,
+                                const std::vector<Contact>& contacts, const HandStatics& statics,
+                                const std::vector<int>& columns) {
+  const auto cols = static_cast<Eigen::Index>(columns.size());
+  if (statics.contact_caps.size() > 0) {
+    // One cap per link: contacts with the same non-empty link label share the smallest of their
+    // caps (so that splitting a contact into coincident copies does not multiply its cap).
+    std::vector<bool> done(contacts.size(), false);
+    for (int i : g.contacts) {
+      if (done[i]) continue;
+      std::vector<int> patch;
+      for (int j : g.contacts) {
+        if (j == i || (!contacts[i].link.empty() && contacts[j].link == contacts[i].link))
+          patch.push_back(j);
+      }
+      double cap = kInf;
+      for (int j : patch) {
+        done[j] = true;
+        cap = std::min(cap, statics.contact_caps[j]);
+      }
+      if (!std::isfinite(cap)) continue;
+      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(cols);
+      for (Eigen::Index j = 0; j < cols; ++j) {
+        const int owner = g.column_contact[columns[j]];
+        for (int p : patch) row[j] = owner == p ? 1.0 : row[j];
+      }
+      AddRow(&k, row, -kInf, cap);
+    }
+  }
+  return k;
+}
+
 // The rows of a group's force set: joint limits (always), the actuation (if `actuation`), caps.
 internal::LpConstraints GroupRows(const Group& g, const std::vector<Contact>& contacts,
                                   const HandStatics& statics, bool actuation,
@@ -96,6 +129,12 @@ internal::LpConstraints GroupRows(const Group& g, const std::vector<Contact>& co
       for (std::size_t b = 0; b < n_cols.size(); ++b)
         M(q, static_cast<Eigen::Index>(t_cols.size() + b)) = statics.structure(g.joints[q], n_cols[b]);
     }
+    if (nm == 0) {
+      // No actuator or structure acts on these joints (or the group has none, a palm contact):
+      // passive joints carry no torque, τ_q = 0 (force_limits.h).
+      for (Eigen::Index q = 0; q < nq; ++q) AddRow(&k, tau.row(q), 0.0, 0.0);
+      return AddCaps(k, g, contacts, statics, columns);
+    }
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::VectorXd& sv = svd.singularValues();
     Eigen::Index rank = 0;
@@ -117,32 +156,7 @@ internal::LpConstraints GroupRows(const Group& g, const std::vector<Contact>& co
       }
     }
   }
-  if (statics.contact_caps.size() > 0) {
-    // One cap per link: contacts with the same non-empty link label share the smallest of their
-    // caps (so that splitting a contact into coincident copies does not multiply its cap).
-    std::vector<bool> done(contacts.size(), false);
-    for (int i : g.contacts) {
-      if (done[i]) continue;
-      std::vector<int> patch;
-      for (int j : g.contacts) {
-        if (j == i || (!contacts[i].link.empty() && contacts[j].link == contacts[i].link))
-          patch.push_back(j);
-      }
-      double cap = kInf;
-      for (int j : patch) {
-        done[j] = true;
-        cap = std::min(cap, statics.contact_caps[j]);
-      }
-      if (!std::isfinite(cap)) continue;
-      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(cols);
-      for (Eigen::Index j = 0; j < cols; ++j) {
-        const int owner = g.column_contact[columns[j]];
-        for (int p : patch) row[j] = owner == p ? 1.0 : row[j];
-      }
-      AddRow(&k, row, -kInf, cap);
-    }
-  }
-  return k;
+  return AddCaps(k, g, contacts, statics, columns);
 }
 
 StaticsBlock MakeBlock(const Group& g, const std::vector<Contact>& contacts,

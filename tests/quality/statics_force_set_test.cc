@@ -480,6 +480,19 @@ TEST(StaticsForceSet, UnboundedContactIsANamedStatus) {
   EXPECT_EQ(ComputeEpsilon(grasp, WrenchSpace::kU).status, EpsilonStatus::kForceClosure);
 }
 
+// `plan --force-limits statics` on parallel_jaw crashed: a palm contact (moved by no joint) in a
+// hand with a transmission made a group with no joints and no actuator columns, whose 0 x 0 [T N]
+// was decomposed and its first singular value read.
+TEST(StaticsForceSet, PalmContactWithATransmissionIsAGroupWithoutRows) {
+  Case c = ForceClosureCase(31, 3, 2, 1, 6);
+  c.jacobians[1].setZero();  // a palm contact
+  HandStatics s = TendonStatics(c, Eigen::VectorXd::Ones(6), 0.6);
+  s.contact_caps = Eigen::Vector3d(kCap, 2.0, kCap);
+  const Grasp grasp = StaticsGrasp(c, s, 6);
+  const double qu = Q(grasp, WrenchSpace::kU);
+  EXPECT_LE(qu, Q(grasp, WrenchSpace::kF) * (1.0 + 1e-9));
+}
+
 TEST(StaticsForceSet, BadInputNamesTheField) {
   const Case c = ForceClosureCase(41, 2, 2, 2, 6);
   ASSERT_EQ(c.contacts.size(), 4u);
