@@ -48,6 +48,7 @@ struct PlanArgs {
   bool no_refine = false;
   bool no_approach = false;
   std::string preshape = "auto";
+  std::string force_limits = "paper";
   int synergies = 0;
   bool quiet = false;
   std::vector<std::string> package_path;
@@ -396,6 +397,9 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--out", a->out, "Write the JSON result to this file (atomically) as well");
   cmd->add_option("--scene", a->scene, "Also write the grasps as a glTF scene (FILE.glb) or viewer page (FILE.html)");
   cmd->add_option("--friction", a->friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--force-limits", a->force_limits,
+                  "Force limits of Q_S/Q_F/Q_U: statics (the hand's statics) or paper (Sec. III-C scalars)")
+      ->check(CLI::IsMember({"statics", "paper"}));
   cmd->add_option("--table-height", a->table_height, "The object rests on a table top at this height [m]");
   cmd->add_flag("--no-table", a->no_table, "No table: the object floats at the origin");
   cmd->add_flag("--no-refine", a->no_refine, "Skip the NLopt refinement");
@@ -431,6 +435,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       options.seed = a->seed;
       options.threads = a->threads;
       options.scoring.friction = a->friction;
+      options.scoring.force_limits = *quality::ParseForceLimitModel(a->force_limits);
       options.refinement.enabled = !a->no_refine;
       options.approach.enabled = !a->no_approach;
       options.preshape.mode = a->preshape;

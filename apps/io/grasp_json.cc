@@ -299,11 +299,9 @@ void ReadForceLimits(const json& doc, const Reader& in, double L,
     if (!model) in.Fail("force_limits", "expected \"given\", \"paper\" or \"statics\", got \"", name, "\"");
   }
   const bool hand_limits = has_j && (has_limits || has_efforts);
-  // Default: paper (today's realizable forces) when the joint limits are given. statics is opt-in
-  // until the Q_ε loop is reliable on LP supports (notes/22.md).
-  if (!model) {
-    model = has_j && has_limits ? quality::ForceLimitModel::kPaper : quality::ForceLimitModel::kGiven;
-  }
+  // Default: statics whenever the forces come from a hand (hand_jacobian with joint_torque_limits
+  // and/or actuator_effort_limits), else given; paper must be asked for (issue 22).
+  if (!model) model = hand_limits ? quality::ForceLimitModel::kStatics : quality::ForceLimitModel::kGiven;
   g.force_limits = *model;
   if (*model == quality::ForceLimitModel::kStatics && !hand_limits) {
     in.Fail("force_limits", "\"statics\" needs hand_jacobian with joint_torque_limits and/or "

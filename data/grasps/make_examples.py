@@ -108,7 +108,8 @@ def two_finger_realizable():
         "name": "two_finger_realizable",
         "description": "A two-finger gripper (two planar 2R fingers) on a 40 mm cube, lengths in mm. No "
                        "max_force: each contact gets its realizable normal force from hand_jacobian and "
-                       "joint_torque_limits (paper Sec. III-C), the two contacts of a finger scaled together. "
+                       "joint_torque_limits (paper Sec. III-C, force_limits paper), the two contacts of a finger scaled "
+                       "together. "
                        "One tendon per finger: actuation [[1,1,0,0],[0,0,1,1]].",
         "length_unit": "mm",
         "contacts": contacts,
@@ -116,6 +117,7 @@ def two_finger_realizable():
         "joint_torque_limits": [400.0, 250.0, 400.0, 250.0],
         "actuation": [[1, 1, 0, 0], [0, 0, 1, 1]],
         "cone": {"model": "exact"},
+        "force_limits": "paper",
     })
 
 

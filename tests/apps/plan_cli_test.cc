@@ -28,15 +28,21 @@ std::string Slurp(const std::string& path) {
   return s.str();
 }
 
-TEST(PlanCli, WritesGraspsThatGraspqScoreReproduces) {
-  const std::string out = test_support::ScratchDir() + "plan_cli_out.json";
-  const auto r = RunCli(kJawOnBox + " --out '" + out + "'");
+class PlanRescore : public ::testing::TestWithParam<std::string> {};
+
+// Default force limits (paper) and the hand's statics (issue 22): every grasp re-scores identically.
+INSTANTIATE_TEST_SUITE_P(ForceLimits, PlanRescore, ::testing::Values("paper", "statics"));
+
+TEST_P(PlanRescore, WritesGraspsThatGraspqScoreReproduces) {
+  const std::string out = test_support::ScratchDir() + "plan_cli_out_" + GetParam() + ".json";
+  const auto r = RunCli(kJawOnBox + " --force-limits " + GetParam() + " --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "no progress bar when stderr is not a terminal: " << r.err;
   const json doc = json::parse(r.out);
   EXPECT_EQ(json::parse(Slurp(out)), doc);  // --out holds the same document
   EXPECT_EQ(doc["command"], "plan");
   EXPECT_EQ(doc["status"], "success");
+  EXPECT_EQ(doc["conventions"]["force_limits"], GetParam());
   ASSERT_EQ(doc["grasps"].size(), 2u);
   const json& summary = doc["summary"];
   EXPECT_EQ(summary["samples"], 300);
@@ -54,7 +60,7 @@ TEST(PlanCli, WritesGraspsThatGraspqScoreReproduces) {
       for (const char* field : {"point", "normal", "link", "actuator"}) EXPECT_TRUE(c.contains(field)) << field;
     }
     // Feed the grasp back to `graspq score`: the same numbers.
-    const std::string grasp_file = test_support::ScratchDir() + "plan_cli_grasp.json";
+    const std::string grasp_file = test_support::ScratchDir() + "plan_cli_grasp_" + GetParam() + ".json";
     std::ofstream(grasp_file) << g["grasp"].dump();
     const auto s = RunCli("score '" + grasp_file + "'");
     ASSERT_EQ(s.exit_code, 0) << s.err;

@@ -354,6 +354,13 @@ TEST(GraspJson, RealizableForcesFromHandJacobianAndTorqueLimits) {
   d["hand_jacobian"][7][2] = -0.01;
   d["joint_torque_limits"] = {0.5, 0.4, 1.0};
   d["contacts"][1].erase("max_force");
+  {  // without force_limits a hand's limits mean statics (issue 22); max_force is then a link cap
+    const app::ParsedGrasp st = app::ParseGraspDocument(d, "t");
+    EXPECT_EQ(st.grasp.force_limits, quality::ForceLimitModel::kStatics);
+    ASSERT_TRUE(st.grasp.statics.has_value());
+    EXPECT_TRUE(std::isinf(st.grasp.statics->contact_caps[1]));
+    EXPECT_EQ(st.max_force_source[1], app::MaxForceSource::kStaticsNone);
+  }
   d["force_limits"] = "paper";  // Sec. III-C exactly (the default with a hand is statics)
   const app::ParsedGrasp p = app::ParseGraspDocument(d, "t");
   EXPECT_NEAR(p.grasp.contacts[0].max_force, 0.5 / 0.05, 1e-12);
