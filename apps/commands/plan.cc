@@ -125,6 +125,9 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--out", a->out, "Write the JSON result to this file (atomically) as well");
   cmd->add_option("--scene", a->scene, "Also write the grasps as a glTF scene (FILE.glb) or viewer page (FILE.html)");
   cmd->add_option("--friction", a->request.friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--force-limits", a->request.force_limits,
+                  "Force limits of Q_S/Q_F/Q_U: paper (Sec. III-C scalars, default) or statics (the hand's statics)")
+      ->check(CLI::IsMember({"statics", "paper"}));
   cmd->add_option("--table-height", a->request.table_height, "The object rests on a table top at this height [m]");
   cmd->add_flag("--no-table", a->no_table, "No table: the object floats at the origin");
   cmd->add_flag("--no-refine", a->no_refine, "Skip the NLopt refinement");

@@ -1,5 +1,10 @@
 #include "commands/plan_request.h"
 
+#include <optional>
+
+#include "graspq/common/error.h"
+#include "graspq/quality/force_limits.h"
+
 namespace graspq::app {
 
 planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
@@ -11,6 +16,10 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   options.seed = r.seed;
   options.threads = r.threads;
   options.scoring.friction = r.friction;
+  const std::optional<quality::ForceLimitModel> limits = quality::ParseForceLimitModel(r.force_limits);
+  GRASPQ_THROW_UNLESS(limits && *limits != quality::ForceLimitModel::kGiven, "force_limits: expected \"paper\" or "
+                      "\"statics\", got \"", r.force_limits, "\"");
+  options.scoring.force_limits = *limits;
   options.refinement.enabled = r.refine;
   options.approach.enabled = r.approach;
   options.preshape.mode = r.preshape;

@@ -21,6 +21,9 @@ struct PlanRequest {
   std::uint64_t seed = 1;
   int threads = 0;               ///< 0: all cores
   double friction = 0.5;         ///< friction coefficient of every contact
+  /// Force limits of the measures: "paper" (Sec. III-C scalars) or "statics" (the hand's statics;
+  /// quality/force_limits.h). The planner's default stays paper: see docs/measures.md (issue 22).
+  std::string force_limits = "paper";
   bool table = true;             ///< the object rests on a table top (else it floats at the origin)
   double table_height = 0.0;     ///< table top height [m]
   bool refine = true;            ///< NLopt refinement
