@@ -1,11 +1,13 @@
 # graspq::objects — Eigen + CGAL + FCL: meshes, validation and repair, mass properties, surface queries,
-# collision geometry. CGAL code stays in at most two translation units (each ~45 s / 1.6 GB to compile):
-# src/cgal_backend.cc (I/O, triangulation, degeneracies, self-intersections) and src/cgal_boolean.cc.
+# collision geometry. CGAL code stays in three translation units (each ~45 s / 1.6 GB to compile):
+# src/cgal_backend.cc (I/O, triangulation, degeneracies, self-intersections), src/cgal_boolean.cc (union)
+# and src/cgal_repair.cc (hole filling, alpha wrapping, Hausdorff distances).
 graspq_add_library(objects
   SOURCES
     src/backend.cc
     src/cgal_backend.cc
     src/cgal_boolean.cc
+    src/cgal_repair.cc
     src/mesh_io.cc
     src/assimp_reader.cc
     src/validation.cc

@@ -12,6 +12,8 @@ namespace graspq::objects {
 void LoadOptions::Validate() const {
   GRASPQ_THROW_UNLESS(std::isfinite(scale) && scale > 0, "load options: scale ", scale,
                       " must be finite and > 0");
+  GRASPQ_THROW_UNLESS(std::isfinite(size) && size >= 0, "load options: size ", size,
+                      " m must be finite and >= 0 (0: use the scale)");
   mass.Validate();
   repair.Validate();
 }
@@ -99,8 +101,27 @@ SurfaceSamples ObjectModel::SampleSurface(int n, std::uint64_t seed) const {
 
 ObjectModel LoadObject(const std::string& path, const LoadOptions& options) {
   options.Validate();
-  const PolygonSoup soup = ReadPolygonSoup(path, options.scale);
-  return ObjectModel::FromSoup(soup, path, options.mass, options.repair);
+  PolygonSoup soup = ReadPolygonSoup(path, options.scale);
+  double scale = options.scale;
+  if (options.size > 0) {
+    Eigen::AlignedBox3d box;
+    for (const auto& poly : soup.polygons) {
+      for (int id : poly) {
+        if (id >= 0 && id < static_cast<int>(soup.points.size())) box.extend(soup.points[id]);
+      }
+    }
+    const double longest = box.isEmpty() ? 0.0 : box.sizes().maxCoeff();
+    GRASPQ_THROW_UNLESS(longest > 0 && std::isfinite(longest), "mesh '", path,
+                        "': cannot scale to a size of ", options.size, " m: the bounding box is ",
+                        box.isEmpty() ? std::string("empty") : ::graspq::internal::Concat(longest, " units"));
+    const double factor = options.size / longest;
+    for (auto& p : soup.points) p *= factor;
+    scale *= factor;
+  }
+  options.mass.Validate();
+  CheckedMesh checked = CheckAndRepairMesh(soup, options.repair, path);
+  checked.report.scale = scale;
+  return ObjectModel::FromChecked(std::move(checked), path, options.mass);
 }
 
 }  // namespace graspq::objects

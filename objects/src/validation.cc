@@ -4,6 +4,7 @@
 #include "graspq/objects/validation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -19,7 +20,50 @@
 
 namespace graspq::objects {
 
-void RepairOptions::Validate() const {}
+const char* RepairModeName(RepairMode mode) {
+  switch (mode) {
+    case RepairMode::kAuto: return "auto";
+    case RepairMode::kTopology: return "topology";
+    case RepairMode::kWrap: return "wrap";
+    case RepairMode::kNone: return "none";
+  }
+  return "?";
+}
+
+RepairMode ParseRepairMode(const std::string& name, const std::string& what) {
+  for (RepairMode m : {RepairMode::kAuto, RepairMode::kTopology, RepairMode::kWrap, RepairMode::kNone}) {
+    if (name == RepairModeName(m)) return m;
+  }
+  throw InputError(::graspq::internal::Concat(what, ": '", name, "' is not one of auto, topology, wrap, none"));
+}
+
+const char* SurfaceSourceName(SurfaceSource source) {
+  switch (source) {
+    case SurfaceSource::kInput: return "input";
+    case SurfaceSource::kRepaired: return "repaired";
+    case SurfaceSource::kProxy: return "alpha_wrap_proxy";
+  }
+  return "?";
+}
+
+void RepairOptions::Validate() const {
+  GRASPQ_THROW_UNLESS(std::isfinite(merge_tolerance) && merge_tolerance >= 0 && merge_tolerance <= 1e-2,
+                      "repair options: merge_tolerance ", merge_tolerance, " must be in [0, 0.01]");
+  GRASPQ_THROW_UNLESS(max_hole_edges >= 0, "repair options: max_hole_edges ", max_hole_edges, " must be >= 0");
+  GRASPQ_THROW_UNLESS(std::isfinite(wrap_alpha) && wrap_alpha >= 0, "repair options: wrap_alpha ", wrap_alpha,
+                      " m must be finite and >= 0 (0: from the bounding box)");
+  GRASPQ_THROW_UNLESS(std::isfinite(wrap_offset) && wrap_offset >= 0, "repair options: wrap_offset ",
+                      wrap_offset, " m must be finite and >= 0 (0: alpha / 30)");
+  GRASPQ_THROW_UNLESS(wrap_alpha == 0 || wrap_offset < wrap_alpha, "repair options: wrap_offset ", wrap_offset,
+                      " m must be smaller than wrap_alpha ", wrap_alpha, " m");
+  GRASPQ_THROW_UNLESS(std::isfinite(max_wrap_seconds) && max_wrap_seconds > 0, "repair options: max_wrap_seconds ",
+                      max_wrap_seconds, " must be finite and > 0");
+  GRASPQ_THROW_UNLESS(std::isfinite(hand_fingertip_width) && hand_fingertip_width >= 0,
+                      "repair options: hand_fingertip_width ", hand_fingertip_width, " m must be finite and >= 0");
+  GRASPQ_THROW_UNLESS(max_wrap_vertices > 0, "repair options: max_wrap_vertices ", max_wrap_vertices, " must be > 0");
+  GRASPQ_THROW_UNLESS(std::isfinite(max_wrap_ratio) && max_wrap_ratio > 0, "repair options: max_wrap_ratio ",
+                      max_wrap_ratio, " must be finite and > 0");
+}
 
 std::size_t MeshReport::RepairCount(const std::string& kind) const {
   std::size_t n = 0;
@@ -267,28 +311,144 @@ void AddRepair(MeshReport* report, const std::string& kind, std::size_t count) {
   if (count > 0) report->repairs.push_back({kind, count});
 }
 
-/// Removes vertices no triangle uses; returns how many.
+/// Removes vertices no triangle uses, keeping the order of the others; returns how many.
 std::size_t Compact(TriangleMesh* mesh) {
   std::vector<int> map(mesh->vertices.size(), -1);
+  for (const auto& t : mesh->triangles) {
+    for (int k = 0; k < 3; ++k) map[t[k]] = 0;
+  }
   std::vector<Eigen::Vector3d> kept;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    if (map[i] < 0) continue;
+    map[i] = static_cast<int>(kept.size());
+    kept.push_back(mesh->vertices[i]);
+  }
   for (auto& t : mesh->triangles) {
-    for (int k = 0; k < 3; ++k) {
-      int& m = map[t[k]];
-      if (m < 0) {
-        m = static_cast<int>(kept.size());
-        kept.push_back(mesh->vertices[t[k]]);
-      }
-      t[k] = m;
-    }
+    for (int k = 0; k < 3; ++k) t[k] = map[t[k]];
   }
   const std::size_t removed = mesh->vertices.size() - kept.size();
   mesh->vertices = std::move(kept);
   return removed;
 }
 
-CheckedMesh CheckTriangles(TriangleMesh mesh, const RepairOptions& options, MeshReport report) {
-  const bool repair = options.repair;
+/// Which steps one run of CheckTriangles does (the modes combine them, see CheckAndRepairMesh).
+struct Stage {
+  bool repair = true;             // false: report only (RepairMode::kNone)
+  bool split_non_manifold = true; // split non-manifold vertices
+  double weld_distance = 0.0;     // > 0: weld vertices closer than this [m]
+  int max_hole_edges = 0;         // > 0: fill holes up to this many boundary edges
+};
+
+/// Welds vertices closer than `tol` (greedy in index order: a vertex joins the first kept vertex
+/// within tol, found through a hash grid of cell size tol). Returns how many were welded; 0 without
+/// change if the coordinates are too large for the grid.
+std::size_t Weld(TriangleMesh* mesh, double tol) {
+  if (!(tol > 0)) return 0;
+  for (const auto& v : mesh->vertices) {
+    if ((v / tol).cwiseAbs().maxCoeff() > 1e15) return 0;
+  }
+  struct Hash {
+    std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
+      return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+    }
+  };
+  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, Hash> grid;
+  std::vector<int> map(mesh->vertices.size());
+  std::size_t welded = 0;
+  for (std::size_t i = 0; i < mesh->vertices.size(); ++i) {
+    const Eigen::Vector3d& p = mesh->vertices[i];
+    const std::array<std::int64_t, 3> c{static_cast<std::int64_t>(std::floor(p.x() / tol)),
+                                        static_cast<std::int64_t>(std::floor(p.y() / tol)),
+                                        static_cast<std::int64_t>(std::floor(p.z() / tol))};
+    int found = -1;
+    for (int dx = -1; dx <= 1 && found < 0; ++dx) {
+      for (int dy = -1; dy <= 1 && found < 0; ++dy) {
+        for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+          const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (int r : it->second) {
+            if ((mesh->vertices[r] - p).norm() <= tol) {
+              found = r;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (found >= 0) {
+      map[i] = found;
+      ++welded;
+    } else {
+      map[i] = static_cast<int>(i);
+      grid[c].push_back(static_cast<int>(i));
+    }
+  }
+  for (auto& t : mesh->triangles) {
+    for (int k = 0; k < 3; ++k) t[k] = map[t[k]];
+  }
+  return welded;
+}
+
+/// Gives every fan of faces around a non-manifold vertex but the first its own copy of the vertex
+/// (fans as in Analyze: faces connected through manifold edges at the vertex). Returns how many
+/// vertices were added.
+std::size_t SplitNonManifoldVertices(TriangleMesh* mesh, const Topology& topo) {
+  const std::vector<Eigen::Vector3i> original = mesh->triangles;  // topo's edges refer to these
+  const std::size_t nv = mesh->vertices.size();
+  const int nf = static_cast<int>(mesh->triangles.size());
+  std::vector<std::vector<int>> incident(nv);
+  for (int f = 0; f < nf; ++f) {
+    for (int k = 0; k < 3; ++k) incident[mesh->triangles[f][k]].push_back(f);
+  }
+  std::size_t added = 0;
+  std::unordered_map<int, int> local;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::vector<int>& fs = incident[v];
+    if (fs.size() <= 1) continue;
+    local.clear();
+    for (std::size_t i = 0; i < fs.size(); ++i) local[fs[i]] = static_cast<int>(i);
+    UnionFind fan(fs.size());
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      const auto& t = original[fs[i]];
+      for (int k = 0; k < 3; ++k) {
+        if (t[k] == static_cast<int>(v)) continue;
+        const auto& uses = topo.edges.at(EdgeKey(static_cast<int>(v), t[k]));
+        if (uses.size() != 2) continue;
+        for (const auto& u : uses) {
+          const auto it = local.find(u.face);
+          if (it != local.end()) fan.Unite(static_cast<int>(i), it->second);
+        }
+      }
+    }
+    std::map<int, int> copy_of_root;  // fan root -> vertex index (the first fan keeps v)
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      const int root = fan.Find(static_cast<int>(i));
+      auto it = copy_of_root.find(root);
+      if (it == copy_of_root.end()) {
+        int id = static_cast<int>(v);
+        if (!copy_of_root.empty()) {
+          id = static_cast<int>(mesh->vertices.size());
+          const Eigen::Vector3d p = mesh->vertices[v];
+          mesh->vertices.push_back(p);
+          ++added;
+        }
+        it = copy_of_root.emplace(root, id).first;
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (original[fs[i]][k] == static_cast<int>(v)) mesh->triangles[fs[i]][k] = it->second;
+      }
+    }
+  }
+  return added;
+}
+
+CheckedMesh CheckTriangles(TriangleMesh mesh, const RepairOptions& options, const Stage& stage, MeshReport report) {
+  const bool repair = stage.repair;
   const std::string& src = report.source;
+  if (repair && stage.weld_distance > 0) {
+    AddRepair(&report, "welded_near_duplicate_vertices", Weld(&mesh, stage.weld_distance));
+    report.repair.merge_distance = stage.weld_distance;
+  }
   // 1. Stitch: merge vertices at exactly the same position.
   if (repair) {
     std::map<std::array<double, 3>, int> seen;
@@ -366,8 +526,43 @@ CheckedMesh CheckTriangles(TriangleMesh mesh, const RepairOptions& options, Mesh
   GRASPQ_THROW_UNLESS(!mesh.triangles.empty(), "mesh '", src,
                       "': no usable face left (all faces are degenerate or duplicates)");
 
-  // 4. Topology, orientation, degenerate (zero-area) faces; a second pass after the CGAL collapse.
+  // 4. Topology: split non-manifold vertices, fill small holes (oriented first: CGAL needs a
+  // halfedge mesh), then orientation and degenerate (zero-area) faces, a second pass after the CGAL
+  // collapse.
   Topology topo = Analyze(mesh);
+  if (repair && stage.split_non_manifold && topo.non_manifold_vertices > 0) {
+    AddRepair(&report, "split_non_manifold_vertices", SplitNonManifoldVertices(&mesh, topo));
+    topo = Analyze(mesh);
+  }
+  if (repair && stage.max_hole_edges > 0 && topo.boundary_edges > 0 && topo.non_manifold_edges == 0 &&
+      topo.non_manifold_vertices == 0) {
+    TriangleMesh oriented = mesh;
+    if (Orient(&oriented, topo, false, true).orientable) {
+      internal::HoleFillResult filled;
+      std::string error;
+      if (internal::CgalFillHoles(&oriented, stage.max_hole_edges, &filled, &error)) {
+        if (filled.filled > 0) {
+          AddRepair(&report, "filled_holes", filled.filled);
+          AddRepair(&report, "filled_hole_faces", filled.added_faces);
+          report.repair.filled_holes = filled.filled;
+          report.repair.unfaired_holes = filled.unfaired;
+          if (filled.unfaired > 0) {
+            report.warnings.push_back(::graspq::internal::Concat(
+                filled.unfaired, " filled holes could not be faired (triangulated and refined only)"));
+          }
+          mesh = std::move(oriented);
+          topo = Analyze(mesh);
+        }
+        if (filled.too_large > 0) {
+          report.warnings.push_back(::graspq::internal::Concat(filled.too_large, " holes have more than ",
+                                                               stage.max_hole_edges,
+                                                               " boundary edges (or no triangulation) and are left open"));
+        }
+      } else {
+        report.warnings.push_back("hole filling failed: " + error);
+      }
+    }
+  }
   for (int pass = 0; pass < 2; ++pass) {
     const bool manifold = topo.non_manifold_edges == 0 && topo.non_manifold_vertices == 0;
     const bool closed = topo.boundary_edges == 0;
@@ -463,6 +658,142 @@ CheckedMesh CheckTriangles(TriangleMesh mesh, const RepairOptions& options, Mesh
   return {std::move(mesh), std::move(report)};
 }
 
+/// Signed volume of all triangles [m³] (divergence theorem; meaningful for a closed mesh only).
+double SignedVolume(const TriangleMesh& mesh) {
+  std::vector<int> all(mesh.triangles.size());
+  std::iota(all.begin(), all.end(), 0);
+  return SignedVolume6(mesh, all) / 6.0;
+}
+
+/// The input's bounding-box diagonal over the vertices that faces use [m].
+double UsedDiagonal(const TriangleMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) box.extend(mesh.vertices[t[k]]);
+  }
+  return box.isEmpty() ? 0.0 : box.diagonal().norm();
+}
+
+/// Alpha-wraps `input` (see RepairOptions for alpha, offset and the budget) and checks the proxy.
+/// \throws InputError naming the source if there is nothing to wrap, the budget is exceeded or CGAL
+///         fails.
+CheckedMesh Wrap(const TriangleMesh& input, const RepairOptions& options, MeshReport report) {
+  const std::string src = report.source;
+  const double diagonal = UsedDiagonal(input);
+  GRASPQ_THROW_UNLESS(diagonal > 0, "mesh '", src, "': cannot wrap: every vertex is at the same point");
+  double alpha = options.wrap_alpha > 0 ? options.wrap_alpha : diagonal / 20.0;
+  if (options.wrap_alpha == 0 && options.hand_fingertip_width > 0) {
+    alpha = std::min(alpha, 0.5 * options.hand_fingertip_width);
+  }
+  const double offset = options.wrap_offset > 0 ? options.wrap_offset : alpha / 30.0;
+  GRASPQ_THROW_UNLESS(offset < alpha, "mesh '", src, "': wrap offset ", offset, " m must be below alpha ", alpha, " m");
+  GRASPQ_THROW_UNLESS(diagonal / alpha <= options.max_wrap_ratio, "mesh '", src, "': alpha wrap with alpha = ",
+                      alpha, " m on a bounding box of diagonal ", diagonal, " m exceeds the size budget (ratio ",
+                      diagonal / alpha, " > ", options.max_wrap_ratio,
+                      ", the proxy would have ~(ratio)^2 triangles): check the mesh's units (--object-scale) "
+                      "or use a larger alpha");
+  TriangleMesh proxy;
+  std::string error;
+  const auto start = std::chrono::steady_clock::now();
+  const internal::WrapStatus status = internal::CgalAlphaWrap(input, alpha, offset, options.max_wrap_seconds,
+                                                              options.max_wrap_vertices, &proxy, &error);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  switch (status) {
+    case internal::WrapStatus::kOk: break;
+    case internal::WrapStatus::kNothingToWrap:
+      throw InputError(::graspq::internal::Concat("mesh '", src, "': cannot wrap: all faces are degenerate (zero area)"));
+    case internal::WrapStatus::kTimeBudget:
+      throw InputError(::graspq::internal::Concat("mesh '", src, "': alpha wrap (alpha ", alpha, " m, offset ", offset,
+                                                  " m) exceeded its time budget of ", options.max_wrap_seconds,
+                                                  " s: use a larger alpha or repair the mesh beforehand"));
+    case internal::WrapStatus::kSizeBudget:
+      throw InputError(::graspq::internal::Concat("mesh '", src, "': alpha wrap (alpha ", alpha, " m, offset ", offset,
+                                                  " m) exceeded its size budget of ", options.max_wrap_vertices,
+                                                  " Delaunay vertices: use a larger alpha or check the units"));
+    case internal::WrapStatus::kFailed:
+      throw InputError(::graspq::internal::Concat("mesh '", src, "': alpha wrap failed: ", error));
+  }
+  RepairOptions proxy_options = options;
+  proxy_options.allow_self_intersections = false;
+  Stage stage;  // the proxy is manifold by construction: only exact, combinatorial steps may apply
+  report.repairs.push_back({"alpha_wrap", proxy.triangles.size()});
+  CheckedMesh checked = CheckTriangles(std::move(proxy), proxy_options, stage, std::move(report));
+  RepairReport& r = checked.report.repair;
+  r.surface = SurfaceSource::kProxy;
+  r.wrapped = true;
+  r.alpha = alpha;
+  r.offset = offset;
+  r.wrap_seconds = seconds;
+  r.proxy_triangles = checked.mesh.triangles.size();
+  if (!internal::CgalHausdorff(input, checked.mesh, 10000, &r.hausdorff_input_to_proxy,
+                               &r.hausdorff_proxy_to_input, &error)) {
+    checked.report.warnings.push_back("Hausdorff distance not computed: " + error);
+  }
+  // A proxy much thinner than alpha is a shell around an open surface (a hole wider than alpha let
+  // the wrap inside) or around a sheet: its volume and inertia are not the object's.
+  double area = 0;
+  for (const auto& t : checked.mesh.triangles) {
+    const auto& v = checked.mesh.vertices;
+    area += 0.5 * (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).norm();
+  }
+  const double thickness = area > 0 ? 2 * SignedVolume(checked.mesh) / area : 0.0;
+  if (thickness < alpha) {
+    checked.report.warnings.push_back(::graspq::internal::Concat(
+        "the alpha-wrap proxy is a thin shell (mean thickness ", thickness, " m < alpha ", alpha,
+        " m): the input is probably open with a hole wider than alpha, or a sheet; its mass properties are "
+        "the shell's, not the object's (pass a larger alpha to close the hole)"));
+  }
+  if (!checked.report.usable()) {
+    std::string why;
+    for (const auto& p : checked.report.problems) why += (why.empty() ? "" : "; ") + p;
+    throw InputError(::graspq::internal::Concat("mesh '", src, "': the alpha-wrap proxy is not a valid solid (", why,
+                                                "); this is a bug, please report the mesh"));
+  }
+  return checked;
+}
+
+/// The pipeline of each RepairMode (see validation.h).
+CheckedMesh RepairByMode(TriangleMesh input, const RepairOptions& options, MeshReport report) {
+  auto finish = [](CheckedMesh c) {
+    if (c.report.repair.surface != SurfaceSource::kProxy) {
+      bool changed = false;
+      for (const auto& r : c.report.repairs) changed = changed || r.count > 0;
+      c.report.repair.surface = changed ? SurfaceSource::kRepaired : SurfaceSource::kInput;
+    }
+    c.report.repair.volume = SignedVolume(c.mesh);
+    return c;
+  };
+  Stage stage;
+  switch (options.mode) {
+    case RepairMode::kNone:
+      stage.repair = false;
+      stage.split_non_manifold = false;
+      return finish(CheckTriangles(std::move(input), options, stage, std::move(report)));
+    case RepairMode::kTopology:
+      return finish(CheckTriangles(std::move(input), options, stage, std::move(report)));
+    case RepairMode::kWrap:
+      return finish(Wrap(input, options, std::move(report)));
+    case RepairMode::kAuto: break;
+  }
+  // kAuto: the exact steps first; a mesh that is valid after them is used as it is.
+  CheckedMesh first = CheckTriangles(input, options, stage, report);
+  if (first.report.usable()) return finish(std::move(first));
+  stage.weld_distance = options.merge_tolerance * UsedDiagonal(input);
+  stage.max_hole_edges = options.max_hole_edges;
+  CheckedMesh second = CheckTriangles(input, options, stage, report);
+  if (second.report.usable()) {
+    second.report.repair.input_problems = first.report.problems;
+    return finish(std::move(second));
+  }
+  report.repair.input_problems = second.report.problems;
+  std::string why;
+  for (const auto& p : second.report.problems) why += (why.empty() ? "" : "; ") + p;
+  CheckedMesh wrapped = Wrap(input, options, std::move(report));
+  wrapped.report.warnings.push_back("not a valid solid after repair (" + why +
+                                    "): using its alpha-wrap proxy instead");
+  return finish(std::move(wrapped));
+}
+
 }  // namespace
 
 CheckedMesh CheckAndRepairMesh(const PolygonSoup& soup, const RepairOptions& options,
@@ -517,7 +848,9 @@ CheckedMesh CheckAndRepairMesh(const PolygonSoup& soup, const RepairOptions& opt
     }
   }
   AddRepair(&report, "triangulated_polygons", triangulated);
-  return CheckTriangles(std::move(mesh), options, std::move(report));
+  report.repair.mode = options.mode;
+  report.repair.input_volume = SignedVolume(mesh);
+  return RepairByMode(std::move(mesh), options, std::move(report));
 }
 
 CheckedMesh CheckAndRepairMesh(const TriangleMesh& mesh, const RepairOptions& options,

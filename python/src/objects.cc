@@ -22,7 +22,7 @@ void BindObjects(py::module_& m) {
                              bool allow_self_intersections, double density, double mass) {
              objects::LoadOptions o;
              o.scale = scale;
-             o.repair.repair = repair;
+             o.repair.mode = repair ? objects::RepairMode::kAuto : objects::RepairMode::kNone;
              o.repair.check_self_intersections = check_self_intersections;
              o.repair.allow_self_intersections = allow_self_intersections;
              o.mass.density = density;
@@ -34,7 +34,7 @@ void BindObjects(py::module_& m) {
            py::arg("check_self_intersections") = true, py::arg("allow_self_intersections") = false,
            py::arg("density") = 1000.0, py::arg("mass") = 0.0,
            "Loads a mesh (OBJ, STL, OFF, PLY). scale: file units -> m. repair: the library's RepairOptions "
-           "(repair on/off, self-intersection check, allow self-intersections); density [kg/m^3] or mass [kg] "
+           "(repair True: auto, repaired or alpha-wrapped; False: strict; self-intersection check, allow self-intersections); density [kg/m^3] or mass [kg] "
            "(> 0 overrides density). Raises ValueError naming the file and the problem.")
       .def_property_readonly("name", [](const PyObject& o) { return o.model->name(); })
       .def_property_readonly("triangle_count", [](const PyObject& o) { return o.model->triangle_count(); })

@@ -9,7 +9,10 @@ set(GRASPQ_CGAL_MESHES
   bunny00.off elephant.off elephant-with-holes.off cube.off cube-shuffled.off tet-shuffled.off
   tetrahedron.off blobby.off blobby-shuffled.off cube-ouvert.off cow.off knot1.off
   tetra_intersected_by_triangle.off bull.off mushroom.off sphere.off sphere.ply sphere.stl
-  cube_quad.off quads_to_stitch.off colored_tetra.ply b9.ply torus_quad.off octahedron.off)
+  cube_quad.off quads_to_stitch.off colored_tetra.ply b9.ply torus_quad.off octahedron.off
+  # corpus_test.cc (issue 12)
+  anchor.off femur.off handle.off sphere966.off homer.off cactus.off elk.off pinion_small.off spool.off
+  pig.off camel.off man.off blobby_3cc.off)
 if(EXISTS "${GRASPQ_CGAL_DATA_TAR}")
   set(_members "")
   foreach(m ${GRASPQ_CGAL_MESHES})
@@ -31,6 +34,7 @@ graspq_add_test(objects_tests
     mesh_io_test.cc
     dae_io_test.cc
     validation_test.cc
+    repair_test.cc
     mass_properties_test.cc
     surface_bvh_test.cc
     object_model_test.cc
@@ -41,3 +45,17 @@ graspq_add_test(objects_tests
 target_compile_definitions(objects_tests PRIVATE
   GRASPQ_CGAL_MESHES_DIR="${GRASPQ_CGAL_MESHES_DIR}"
   GRASPQ_ASSIMP_MODELS_DIR="/usr/share/assimp/models")
+
+# Every object-like mesh of both corpora through the repair pipeline (issue 12). Its own executable so
+# that ctest runs it in parallel with the rest; under the sanitizer build only a small subset (one mesh
+# per defect class, all small).
+graspq_add_test(objects_corpus_tests
+  SOURCES
+    corpus_test.cc
+  LIBS graspq::objects)
+target_compile_definitions(objects_corpus_tests PRIVATE
+  GRASPQ_CGAL_MESHES_DIR="${GRASPQ_CGAL_MESHES_DIR}"
+  GRASPQ_ASSIMP_MODELS_DIR="/usr/share/assimp/models")
+if(GRASPQ_SANITIZE)
+  target_compile_definitions(objects_corpus_tests PRIVATE GRASPQ_CORPUS_SUBSET=1)
+endif()

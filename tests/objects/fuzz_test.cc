@@ -17,10 +17,13 @@ struct Outcome {
   int ok = 0, refused = 0;
 };
 
-void Feed(const std::string& name, const std::string& bytes, Outcome* out) {
+/// Loads `bytes` as a file with `mode`: either a usable solid or an InputError naming the file.
+void Feed(const std::string& name, const std::string& bytes, Outcome* out,
+          RepairMode mode = RepairMode::kTopology) {
   const std::string path = testing::WriteTemp(name, bytes);
   try {
     LoadOptions opt;
+    opt.repair.mode = mode;
     const ObjectModel o = LoadObject(path, opt);
     // Whatever loads must be a usable solid.
     EXPECT_GT(o.mass_properties().volume, 0.0) << path;
@@ -101,13 +104,68 @@ TEST(Fuzz, TruncatedAndCorruptedFilesNeverCrashAnyReader) {
       Outcome outcome;
       Feed("seed." + ext, seeds[s], &outcome);
       ASSERT_EQ(outcome.ok, 1) << ext << " seed " << s << " must load unmodified";
-      for (int i = 0; i < 150; ++i) Feed("fuzz." + ext, Mutate(seeds[s], rng, i % 5), &outcome);
+      // kTopology: the readers' and the checks' error paths; every 10th corruption also through the
+      // whole kAuto pipeline (welding, hole filling, alpha wrap, Hausdorff distances).
+      // kAuto starts with kTopology's steps, so it loads every file kTopology loads (and more).
+      Outcome auto_outcome, same_inputs;
+      for (int i = 0; i < 150; ++i) {
+        const std::string bytes = Mutate(seeds[s], rng, i % 5);
+        Feed("fuzz." + ext, bytes, &outcome);
+        if (i % 10 == 0) {
+          Feed("fuzz_same." + ext, bytes, &same_inputs);
+          Feed("fuzz_auto." + ext, bytes, &auto_outcome, RepairMode::kAuto);
+        }
+      }
+      EXPECT_GE(auto_outcome.ok, same_inputs.ok) << ext << " seed " << s;
+      RecordProperty(ext + std::to_string(s) + "_auto_loaded", auto_outcome.ok);
       // The corruptions must actually exercise the error paths.
       EXPECT_GT(outcome.refused, 30) << ext << " seed " << s;
       RecordProperty(ext + std::to_string(s) + "_loaded", outcome.ok);
       RecordProperty(ext + std::to_string(s) + "_refused", outcome.refused);
     }
   }
+}
+
+TEST(Fuzz, CorruptedMeshesThroughEveryRepairMode) {
+  // Seeded structural corruptions of a small torus (64 triangles): faces deleted, duplicated, flipped,
+  // re-indexed; vertices moved, collapsed, sent far away. Every mode must give a usable solid or an
+  // InputError; kAuto and kWrap give a closed, manifold, outward one whenever they succeed.
+  const TriangleMesh base = TorusMesh(0.04, 0.015, 8);
+  std::mt19937 rng(12);
+  int wrapped = 0, refused = 0;
+  for (int iter = 0; iter < 24; ++iter) {
+    TriangleMesh m = base;
+    const int nv = static_cast<int>(m.vertices.size());
+    for (int k = 0; k < 1 + iter % 4; ++k) {
+      const int f = static_cast<int>(rng() % m.triangles.size());
+      switch ((iter + k) % 7) {
+        case 0: m.triangles.erase(m.triangles.begin() + f); break;
+        case 1: m.triangles.push_back(m.triangles[f]); break;
+        case 2: std::swap(m.triangles[f][0], m.triangles[f][1]); break;
+        case 3: m.triangles[f][rng() % 3] = static_cast<int>(rng() % nv); break;
+        case 4: m.vertices[rng() % nv] += Eigen::Vector3d(0.01, -0.02, 0.005); break;
+        case 5: m.vertices[rng() % nv] = m.vertices[rng() % nv]; break;
+        default: m.vertices[rng() % nv] *= 1e3; break;
+      }
+    }
+    for (RepairMode mode : {RepairMode::kNone, RepairMode::kTopology, RepairMode::kAuto, RepairMode::kWrap}) {
+      RepairOptions opt;
+      opt.mode = mode;
+      try {
+        const ObjectModel o = ObjectModel::FromMesh(m, "fuzz", {}, opt);
+        EXPECT_GT(o.mass_properties().volume, 0.0);
+        if (o.report().repair.wrapped) {
+          ++wrapped;
+          EXPECT_TRUE(o.report().closed && o.report().manifold && o.report().outward);
+        }
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("fuzz"), std::string::npos) << e.what();
+        if (mode == RepairMode::kAuto || mode == RepairMode::kWrap) ++refused;
+      }
+    }
+  }
+  EXPECT_GT(wrapped, 24);  // every kWrap, and the kAuto runs that needed it
+  RecordProperty("auto_or_wrap_refused", refused);
 }
 
 TEST(Fuzz, EmptyAndGarbageFiles) {

@@ -45,7 +45,13 @@ TEST(ObjectModel, OpenMeshIsRefusedNamingTheFileAndProblem) {
   TriangleMesh open = BoxMesh({1, 1, 1});
   open.triangles.pop_back();
   WriteMesh(path, open);
-  ExpectInputError([&] { LoadObject(path); }, {path, "open surface", "boundary edges"});
+  LoadOptions topology;  // kAuto fills the hole (repair_test.cc)
+  topology.repair.mode = RepairMode::kTopology;
+  ExpectInputError([&] { LoadObject(path, topology); }, {path, "open surface", "boundary edges"});
+  const ObjectModel filled = LoadObject(path);
+  EXPECT_EQ(filled.report().repair.surface, SurfaceSource::kRepaired);
+  EXPECT_EQ(filled.report().repair.filled_holes, 1u);
+  EXPECT_NEAR(filled.mass_properties().volume, 1.0, 1e-12);  // the missing triangle is put back
 }
 
 TEST(SampleSurface, DeterministicOnTheSurfaceAndAreaWeighted) {

@@ -59,7 +59,7 @@ TEST(CgalDemoData, ShuffledOrientationsAreRepairedToTheCleanVolume) {
     EXPECT_GT(a.report().RepairCount("reoriented_faces"), 0u) << shuffled;
     EXPECT_NEAR(a.mass_properties().volume, b.mass_properties().volume, 1e-12) << shuffled;
     LoadOptions strict;
-    strict.repair.repair = false;
+    strict.repair.mode = RepairMode::kNone;
     ExpectInputError([&] { LoadObject(CgalMesh(shuffled), strict); }, {shuffled, "repair is off"});
   }
 }
@@ -72,15 +72,23 @@ TEST(CgalDemoData, QuadMeshesAreTriangulated) {
   EXPECT_TRUE(torus.report().outward);
 }
 
-TEST(CgalDemoData, UnusableMeshesAreRefusedNamingTheProblem) {
-  ExpectInputError([] { LoadObject(CgalMesh("cube-ouvert.off")); }, {"cube-ouvert.off", "open surface"});
-  ExpectInputError([] { LoadObject(CgalMesh("mushroom.off")); }, {"mushroom.off", "open surface"});
-  ExpectInputError([] { LoadObject(CgalMesh("elephant-with-holes.off")); }, {"open surface", "not 2-manifold"});
-  ExpectInputError([] { LoadObject(CgalMesh("cow.off")); }, {"cow.off", "not 2-manifold"});
-  ExpectInputError([] { LoadObject(CgalMesh("bull.off")); }, {"bull.off", "self-intersecting: 3 pairs"});
-  ExpectInputError([] { LoadObject(CgalMesh("tetra_intersected_by_triangle.off")); },
+TEST(CgalDemoData, UnusableMeshesAreRefusedNamingTheProblemWithoutGeometricRepair) {
+  // --repair none / topology keep today's strict refusals (kAuto repairs or wraps them: corpus test).
+  LoadOptions none;
+  none.repair.mode = RepairMode::kNone;
+  LoadOptions topology;
+  topology.repair.mode = RepairMode::kTopology;
+  ExpectInputError([&] { LoadObject(CgalMesh("cube-ouvert.off"), topology); }, {"cube-ouvert.off", "open surface"});
+  ExpectInputError([&] { LoadObject(CgalMesh("mushroom.off"), topology); }, {"mushroom.off", "open surface"});
+  // kTopology splits the non-manifold vertices; the sheets still touch there (a self-intersection).
+  ExpectInputError([&] { LoadObject(CgalMesh("elephant-with-holes.off"), topology); },
+                   {"open surface: 1353 boundary edges", "self-intersecting"});
+  ExpectInputError([&] { LoadObject(CgalMesh("cow.off"), topology); }, {"cow.off", "self-intersecting"});
+  ExpectInputError([&] { LoadObject(CgalMesh("cow.off"), none); }, {"cow.off", "self-intersecting"});
+  ExpectInputError([&] { LoadObject(CgalMesh("bull.off"), topology); }, {"bull.off", "self-intersecting: 3 pairs"});
+  ExpectInputError([&] { LoadObject(CgalMesh("tetra_intersected_by_triangle.off"), topology); },
                    {"open surface", "self-intersecting"});
-  ExpectInputError([] { LoadObject(CgalMesh("b9.ply")); }, {"b9.ply", "empty mesh", "no faces"});
+  ExpectInputError([&] { LoadObject(CgalMesh("b9.ply")); }, {"b9.ply", "empty mesh", "no faces"});
   LoadOptions allow;
   allow.repair.allow_self_intersections = true;
   const ObjectModel bull = LoadObject(CgalMesh("bull.off"), allow);
@@ -93,8 +101,10 @@ TEST(AssimpModels, ValidAndInvalidFiles) {
   const ObjectModel ply = LoadObject(AssimpModel("PLY/cube_binary.ply"));
   EXPECT_GT(ply.mass_properties().volume, 0.0);
   // A lone triangle and a sphere with a hole: open.
-  ExpectInputError([] { LoadObject(AssimpModel("STL/triangle.stl")); }, {"triangle.stl", "open surface"});
-  ExpectInputError([] { LoadObject(AssimpModel("STL/sphereWithHole.stl")); }, {"open surface"});
+  LoadOptions topology;  // kAuto fills or wraps these (corpus test)
+  topology.repair.mode = RepairMode::kTopology;
+  ExpectInputError([&] { LoadObject(AssimpModel("STL/triangle.stl"), topology); }, {"triangle.stl", "open surface"});
+  ExpectInputError([&] { LoadObject(AssimpModel("STL/sphereWithHole.stl"), topology); }, {"open surface"});
   // The invalid/ folder: empty files of every format we read, malformed indices, a lying header.
   for (const char* f : {"invalid/empty.obj", "invalid/empty.off", "invalid/empty.ply"}) {
     ExpectInputError([&] { LoadObject(AssimpModel(f)); }, {f, "empty"});

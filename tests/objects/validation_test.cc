@@ -46,7 +46,7 @@ TEST(CheckAndRepairMesh, StitchesDuplicatedVertices) {
   EXPECT_GT(c.report.RepairCount("merged_duplicate_vertices"), 0u);
   // Without repair the unstitched soup is open.
   RepairOptions off;
-  off.repair = false;
+  off.mode = RepairMode::kNone;
   const CheckedMesh raw = CheckAndRepairMesh(Unshared(SphereMesh(1.0, 12)), off, "soup");
   EXPECT_FALSE(raw.report.usable());
   EXPECT_TRUE(HasProblem(raw.report, "open surface"));
@@ -67,7 +67,7 @@ TEST(CheckAndRepairMesh, FixesFlippedFacesAndInwardShells) {
   EXPECT_TRUE(c.report.outward);
 
   RepairOptions off;
-  off.repair = false;
+  off.mode = RepairMode::kNone;
   c = CheckAndRepairMesh(inward, off, "inward");
   EXPECT_TRUE(HasProblem(c.report, "inconsistently oriented or the surface faces inward (repair is off)"));
 }
@@ -89,7 +89,9 @@ TEST(CheckAndRepairMesh, HollowSphereInnerShellFacesTheCavity) {
 TEST(CheckAndRepairMesh, OpenMeshIsRefusedWithTheNumberOfBoundaryEdges) {
   TriangleMesh m = BoxMesh({1, 1, 1});
   m.triangles.pop_back();
-  const CheckedMesh c = CheckAndRepairMesh(m, {}, "open box");
+  RepairOptions topology;  // kAuto would fill the hole (repair_test.cc)
+  topology.mode = RepairMode::kTopology;
+  const CheckedMesh c = CheckAndRepairMesh(m, topology, "open box");
   EXPECT_FALSE(c.report.usable());
   EXPECT_FALSE(c.report.closed);
   EXPECT_EQ(c.report.boundary_edges, 3u);
@@ -106,7 +108,7 @@ TEST(CheckAndRepairMesh, DegenerateAndDuplicateFaces) {
   EXPECT_EQ(c.report.RepairCount("removed_duplicate_faces"), 1u);
   EXPECT_EQ(c.report.triangles, 12u);
   RepairOptions off;
-  off.repair = false;
+  off.mode = RepairMode::kNone;
   const CheckedMesh raw = CheckAndRepairMesh(m, off, "dups");
   EXPECT_TRUE(HasProblem(raw.report, "1 faces with a repeated vertex"));
   EXPECT_TRUE(HasProblem(raw.report, "1 duplicate faces"));
@@ -140,10 +142,28 @@ TEST(CheckAndRepairMesh, NonManifoldEdgeIsRefused) {
   const int off = static_cast<int>(both.vertices.size());
   both.vertices.insert(both.vertices.end(), b.vertices.begin(), b.vertices.end());
   for (auto t : b.triangles) both.triangles.push_back(t + Eigen::Vector3i::Constant(off));
-  const CheckedMesh c = CheckAndRepairMesh(both, {}, "two boxes on an edge");
+  // Share the two end vertices of the edge (kNone does not merge duplicates itself).
+  for (auto& t : both.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      for (int i = 0; i < off; ++i) {
+        if (t[k] >= off && both.vertices[t[k]] == both.vertices[i]) t[k] = i;
+      }
+    }
+  }
+  RepairOptions strict;
+  strict.mode = RepairMode::kNone;
+  const CheckedMesh c = CheckAndRepairMesh(both, strict, "two boxes on an edge");
   EXPECT_FALSE(c.report.usable());
   EXPECT_FALSE(c.report.manifold);
   EXPECT_TRUE(HasProblem(c.report, "not 2-manifold"));
+  // kTopology splits the edge's two end vertices (two fans each): two closed boxes that still touch
+  // along the edge, which the self-intersection test refuses (kAuto would wrap, repair_test.cc).
+  RepairOptions topology;
+  topology.mode = RepairMode::kTopology;
+  const CheckedMesh t = CheckAndRepairMesh(both, topology, "two boxes on an edge");
+  EXPECT_EQ(t.report.RepairCount("split_non_manifold_vertices"), 2u);
+  EXPECT_TRUE(t.report.manifold && t.report.closed);
+  EXPECT_TRUE(HasProblem(t.report, "self-intersecting"));
 }
 
 TEST(CheckAndRepairMesh, SelfIntersectionRefusedUnlessAllowed) {
@@ -154,7 +174,9 @@ TEST(CheckAndRepairMesh, SelfIntersectionRefusedUnlessAllowed) {
   const int off = static_cast<int>(both.vertices.size());
   both.vertices.insert(both.vertices.end(), b.vertices.begin(), b.vertices.end());
   for (auto t : b.triangles) both.triangles.push_back(t + Eigen::Vector3i::Constant(off));
-  CheckedMesh c = CheckAndRepairMesh(both, {}, "overlap");
+  RepairOptions topology;  // kAuto would wrap it (repair_test.cc)
+  topology.mode = RepairMode::kTopology;
+  CheckedMesh c = CheckAndRepairMesh(both, topology, "overlap");
   EXPECT_FALSE(c.report.usable());
   EXPECT_GT(c.report.self_intersecting_pairs, 0u);
   EXPECT_TRUE(HasProblem(c.report, "self-intersecting"));

@@ -43,8 +43,11 @@ using CollisionMesh = fcl::BVHModel<fcl::OBBRSSd>;
 /// How a mesh file becomes an ObjectModel.
 struct LoadOptions {
   double scale = 1.0;        ///< file units -> metres (0.001 for a file in mm); > 0
+  /// > 0: ignore `scale` and scale the file so that the longest edge of the bounding box of the
+  /// points its faces use is `size` metres (the normalisation of grasp datasets). 0: use `scale`.
+  double size = 0.0;
   MassSpec mass;             ///< density (default 1000 kg/m³) or total mass
-  RepairOptions repair;      ///< repair on by default; self-intersections refused by default
+  RepairOptions repair;      ///< RepairMode::kAuto by default (see validation.h)
   /// \throws InputError naming the bad field.
   void Validate() const;
 };
@@ -69,6 +72,12 @@ class ObjectModel {
   /// Same from a polygon soup (as read from a file).
   static ObjectModel FromSoup(const PolygonSoup& soup, const std::string& name,
                               const MassSpec& mass = {}, const RepairOptions& repair = {});
+
+  /// Same from the result of CheckAndRepairMesh (e.g. with report fields a loader filled in).
+  /// \throws InputError naming `name` and every problem if `checked.report` is not usable.
+  static ObjectModel FromChecked(CheckedMesh checked, const std::string& name, const MassSpec& mass = {}) {
+    return Build(std::move(checked), name, mass);
+  }
 
   /// Name given at construction (file path or generator description).
   const std::string& name() const { return name_; }
@@ -132,8 +141,8 @@ class ObjectModel {
   std::shared_ptr<const CollisionMesh> fcl_;
 };
 
-/// Loads a mesh file (OBJ, STL, OFF, PLY), scales it to metres, checks and repairs it and builds the
-/// object. The name is the path.
+/// Loads a mesh file (OBJ, STL, OFF, PLY), scales it to metres (`scale`, or `size`), checks and
+/// repairs it and builds the object. The name is the path; report().scale is the scale applied.
 /// \throws InputError naming the file and the problem (missing file, unknown extension, empty mesh,
 ///         NaN coordinates, broken file, open or otherwise unusable mesh, bad options).
 ObjectModel LoadObject(const std::string& path, const LoadOptions& options = {});
