@@ -20,6 +20,7 @@ add_library(graspq_app STATIC
   commands/format.cc
   commands/score.cc
   commands/object.cc
+  commands/object_options.cc
   commands/hand.cc
   commands/hand_options.cc
   commands/hand_init.cc

@@ -1,11 +1,13 @@
 // graspq::objects benchmarks: load + validate + BVH build vs triangle count, closest-point and FCL
 // collision queries. Meshes are UV spheres written to temporary OBJ files once per size.
 //   build/bench/bench_objects --benchmark_filter=Load
+//   build/bench/bench_objects --benchmark_filter='Repair|WrapAlpha'   (repair pipeline, issue 12)
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <fcl/narrowphase/collision.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -72,6 +74,78 @@ void BM_BuildFcl(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(o::BuildCollisionMesh(mesh));
 }
 BENCHMARK(BM_BuildFcl)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// ---- Repair pipeline (issue 12): time per mode and the proxy's size vs input triangles ----
+
+/// Sphere segments for ~1k, 10k, 100k, 1M triangles.
+int RepairSegments(int triangles) {
+  return triangles <= 1000 ? 33 : triangles <= 10000 ? 101 : triangles <= 100000 ? 318 : 1001;
+}
+
+/// The input of each repair case: 0 a valid sphere (auto: checked, left as it is), 1 the sphere with
+/// the faces around its pole removed (auto: hole filled), 2 the sphere again for --repair wrap.
+const o::TriangleMesh& RepairInput(int triangles, int kind) {
+  static std::map<std::pair<int, int>, o::TriangleMesh> meshes;
+  auto it = meshes.find({triangles, kind});
+  if (it == meshes.end()) {
+    o::TriangleMesh m = o::SphereMesh(0.05, RepairSegments(triangles));
+    if (kind == 1) {
+      int pole = 0;
+      for (int i = 0; i < static_cast<int>(m.vertices.size()); ++i) {
+        if (m.vertices[i].z() > m.vertices[pole].z()) pole = i;
+      }
+      std::vector<Eigen::Vector3i> kept;
+      for (const auto& t : m.triangles) {
+        if (t[0] != pole && t[1] != pole && t[2] != pole) kept.push_back(t);
+      }
+      m.triangles = kept;
+    }
+    it = meshes.emplace(std::make_pair(triangles, kind), std::move(m)).first;
+  }
+  return it->second;
+}
+
+/// Arg 0: input triangles; arg 1: 0 auto on a valid mesh, 1 auto filling a hole, 2 wrap (alpha = d/20).
+void BM_Repair(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(1));
+  const o::TriangleMesh& mesh = RepairInput(static_cast<int>(state.range(0)), kind);
+  o::RepairOptions opt;
+  opt.mode = kind == 2 ? o::RepairMode::kWrap : o::RepairMode::kAuto;
+  opt.max_hole_edges = 2000;
+  std::size_t out = 0;
+  double wrap_s = 0;
+  for (auto _ : state) {
+    const o::CheckedMesh c = o::CheckAndRepairMesh(mesh, opt, "bench");
+    out = c.mesh.triangles.size();
+    wrap_s = c.report.repair.wrap_seconds;
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["in_tris"] = static_cast<double>(mesh.triangles.size());
+  state.counters["out_tris"] = static_cast<double>(out);
+  state.counters["wrap_s"] = wrap_s;
+}
+BENCHMARK(BM_Repair)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1, 2}})
+    ->ArgNames({"tris", "case"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+/// Wrap of the 10k-triangle sphere vs alpha = d / ratio (the proxy grows ~ratio²).
+void BM_WrapAlpha(benchmark::State& state) {
+  const o::TriangleMesh& mesh = RepairInput(10000, 2);
+  o::RepairOptions opt;
+  opt.mode = o::RepairMode::kWrap;
+  const double d = 0.1 * std::sqrt(3.0);
+  opt.wrap_alpha = d / static_cast<double>(state.range(0));
+  std::size_t out = 0;
+  for (auto _ : state) {
+    const o::CheckedMesh c = o::CheckAndRepairMesh(mesh, opt, "bench");
+    out = c.mesh.triangles.size();
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["out_tris"] = static_cast<double>(out);
+}
+BENCHMARK(BM_WrapAlpha)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 std::vector<Eigen::Vector3d> QueryPoints() {
   std::mt19937 rng(1);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/object_options.h"
 #include "graspq/common/error.h"
 #include "graspq/common/version.h"
 #include "graspq/experiments/actuation_benchmark.h"
@@ -31,6 +32,7 @@ using nlohmann::json;
 struct CompareArgs {
   std::string hand, sidecar, schemes, objects, out_dir;
   double object_scale = 1.0;
+  ObjectLoadArgs object_load;  // --repair, --object-size
   std::string objective = "qu";
   int grasps = 3;
   int samples = 200;
@@ -107,7 +109,9 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
                          {"refine", o.refine},
                          {"robustness", o.robustness},
                          {"pgr_max_evaluations", o.pgr_max_evaluations},
-                         {"object_scale", a.object_scale}};
+                         {"object_scale", a.object_scale},
+                         {"object_size", a.object_load.size},
+                         {"repair", a.object_load.repair}};
   const std::filesystem::path settings_path = dir / "settings.json";
   const std::filesystem::path runs_path = dir / "runs.csv";
   std::vector<experiments::RunRecord> runs;
@@ -128,6 +132,7 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
 
   const bool bar = ctx.err_is_tty && !a.quiet;
   std::map<std::string, std::unique_ptr<objects::ObjectModel>> objects_loaded;
+  const HandScale hand_scale = ComputeHandScale(hand);
   const std::size_t total = schemes.size() * object_specs.size();
   std::size_t index = 0, skipped = 0, ran = 0;
   for (const auto& scheme : schemes) {
@@ -141,7 +146,14 @@ int RunCompare(const CompareArgs& a, const CommandContext& ctx) {
       auto& obj = objects_loaded[object_specs[k]];
       if (!obj) {
         obj = std::make_unique<objects::ObjectModel>(
-            experiments::LoadObjectSpec(object_specs[k], a.object_scale, "--objects"));
+            LoadObjectWithOptions(object_specs[k], a.object_load, a.object_scale, &hand_scale, "--objects"));
+        for (const auto& w : ScaleWarnings(*obj, hand_scale)) *ctx.err << "graspq compare-actuation: warning: " << w << "\n";
+        if (obj->report().repair.wrapped) {
+          const auto& r = obj->report().repair;
+          *ctx.err << "graspq compare-actuation: " << labels[k] << " is used through its alpha-wrap proxy (alpha "
+                   << r.alpha << " m, offset " << r.offset << " m, Hausdorff " << r.hausdorff_input_to_proxy << " / "
+                   << r.hausdorff_proxy_to_input << " m)\n";
+        }
       }
       if (bar) *ctx.err << "[" << index << "/" << total << "] " << scheme.name << " on " << labels[k] << " ..." << std::flush;
       runs.push_back(experiments::RunBenchmark(sh, scheme.name, *obj, labels[k], o));
@@ -256,6 +268,7 @@ void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected) {
       ->required();
   cmd->add_option("--out", a->out_dir, "Output directory (runs.csv, summary.csv/.json, plots); re-runs resume")->required();
   cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")->check(CLI::PositiveNumber);
+  AddObjectLoadOptions(*cmd, &a->object_load);
   cmd->add_option("--objective", a->objective, "Planner objective: qu (default), qf, qs, pcr, pgr, fc_pgr")
       ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr"}));
   cmd->add_option("--grasps", a->grasps, "Grasps per run (default 3)")->check(CLI::PositiveNumber);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/object_options.h"
 #include "graspq/common/error.h"
 #include "graspq/objects/object_model.h"
 #include "io/output.h"
@@ -24,6 +25,7 @@ struct InfoArgs {
   double density = 1000.0;
   double mass = 0.0;
   bool no_repair = false;
+  ObjectLoadArgs load;
   bool no_self_intersection_check = false;
   bool allow_self_intersections = false;
   OutputFormat format = OutputFormat::kJson;
@@ -79,6 +81,16 @@ std::string Table(const nlohmann::json& j) {
   if (r["repairs"].empty()) s << "none";
   for (const auto& x : r["repairs"]) s << x["kind"].get<std::string>() << " x" << x["count"].get<std::size_t>() << "  ";
   s << "\n";
+  const auto& rp = j["repair"];
+  s << "repair mode        " << rp["mode"].get<std::string>() << "  (surface used: " << rp["surface"].get<std::string>()
+    << ")\n";
+  if (!rp["proxy"].is_null()) {
+    const auto& p = rp["proxy"];
+    s << "alpha-wrap proxy   alpha " << p["alpha"].get<double>() << " m, offset " << p["offset"].get<double>() << " m, "
+      << p["triangles"].get<std::size_t>() << " triangles; Hausdorff input->proxy "
+      << p["hausdorff_input_to_proxy"].get<double>() << " m, proxy->input " << p["hausdorff_proxy_to_input"].get<double>()
+      << " m\n";
+  }
   for (const auto& w : r["warnings"]) s << "warning            " << w.get<std::string>() << "\n";
   s << "volume             " << j["volume"].get<double>() << " m^3\n"
     << "surface area       " << j["surface_area"].get<double>() << " m^2\n"
@@ -95,11 +107,15 @@ std::string Table(const nlohmann::json& j) {
 }
 
 int RunInfo(const InfoArgs& a, const CommandContext& ctx) {
-  objects::LoadOptions options;
-  options.scale = a.scale;
+  ObjectLoadArgs load = a.load;
+  if (a.no_repair) {
+    GRASPQ_THROW_UNLESS(load.repair == "auto" || load.repair == "none", "--no-repair contradicts --repair ",
+                        load.repair);
+    load.repair = "none";
+  }
+  objects::LoadOptions options = ObjectLoadOptions(load, a.scale, nullptr);
   options.mass.density = a.density;
   options.mass.mass = a.mass;
-  options.repair.repair = !a.no_repair;
   options.repair.check_self_intersections = !a.no_self_intersection_check;
   options.repair.allow_self_intersections = a.allow_self_intersections;
   const objects::ObjectModel obj = objects::LoadObject(a.mesh, options);
@@ -109,11 +125,12 @@ int RunInfo(const InfoArgs& a, const CommandContext& ctx) {
   j["mesh"] = a.mesh;
   j["conventions"] = {{"units", "SI: m, kg, kg*m^2"},
                       {"frame", "object frame O = file coordinates times scale"},
-                      {"scale", a.scale},
+                      {"scale", obj.report().scale},
                       {"inertia", "about the centre of mass, axes of O"},
                       {"torque_radius", "max distance from the centre of mass to the surface"},
                       {"mass_from", a.mass > 0 ? "mass" : "density"}};
   j["report"] = ReportJson(obj.report());
+  j["repair"] = ObjectRepairJson(obj);
   j["triangles"] = obj.triangle_count();
   j["vertices"] = obj.mesh().vertices.size();
   j["volume"] = m.volume;
@@ -147,7 +164,8 @@ void RegisterObjectCommand(CLI::App& app, CommandAction* selected) {
   info->add_option("--scale", args->scale, "File units to metres (0.001 for a file in mm)");
   info->add_option("--density", args->density, "Density in kg/m^3 (default 1000)");
   info->add_option("--mass", args->mass, "Total mass in kg (overrides --density)");
-  info->add_flag("--no-repair", args->no_repair, "Only check; any defect is an error");
+  info->add_flag("--no-repair", args->no_repair, "Same as --repair none: only check; any defect is an error");
+  AddObjectLoadOptions(*info, &args->load, "--size");
   info->add_flag("--no-self-intersection-check", args->no_self_intersection_check,
                  "Skip the self-intersection test");
   info->add_flag("--allow-self-intersections", args->allow_self_intersections,

@@ -14,6 +14,7 @@
 
 #include "commands/command.h"
 #include "commands/hand_options.h"
+#include "commands/object_options.h"
 #include "commands/plan_request.h"
 #include "commands/tool_frame.h"
 #include "graspq/common/error.h"
@@ -36,6 +37,7 @@ struct PlanArgs {
   std::string sidecar;
   std::string object;
   double object_scale = 1.0;
+  ObjectLoadArgs object_load;  // --repair, --object-size
   PlanRequest request;  // the planning options (commands/plan_request.h)
   std::string out;
   std::string scene;  // --scene FILE.glb|FILE.html
@@ -68,7 +70,8 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& wha
 }  // namespace
 
 namespace {
-objects::ObjectModel LoadPlanObject(const std::string& spec, double scale) {
+objects::ObjectModel LoadPlanObject(const std::string& spec, double scale, const ObjectLoadArgs& load,
+                                    const HandScale& hand) {
   // Generated objects: sphere:R, box:XxYxZ, cylinder:RxH, capsule:RxL, mug, bottle, banana (metres).
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
@@ -91,9 +94,7 @@ objects::ObjectModel LoadPlanObject(const std::string& spec, double scale) {
                      "' is neither a mesh file nor a generated object (sphere:R, box:XxYxZ, cylinder:RxH, "
                      "capsule:RxL, mug, bottle, banana)");
   }
-  objects::LoadOptions options;
-  options.scale = scale;
-  return objects::LoadObject(spec, options);
+  return objects::LoadObject(spec, ObjectLoadOptions(load, scale, &hand));
 }
 
 }  // namespace
@@ -111,6 +112,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       ->required();
   cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")
       ->check(CLI::PositiveNumber);
+  AddObjectLoadOptions(*cmd, &a->object_load);
   cmd->add_option("--objective", a->request.objective, "qu (default), qf, qs, pcr, pgr or fc_pgr (force closure, then PGR)")
       ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr"}));
   cmd->add_option("--grasps", a->request.grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
@@ -141,7 +143,10 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       const kinematics::HandModel hand = kinematics::LoadHand(a->hand, hand_options);
       const std::optional<ToolFrame> tool =
           a->tcp.empty() ? std::nullopt : std::optional<ToolFrame>(ParseToolFrame(hand, a->tcp));
-      const objects::ObjectModel object = LoadPlanObject(a->object, a->object_scale);
+      const HandScale hand_scale = ComputeHandScale(hand);
+      const objects::ObjectModel object = LoadPlanObject(a->object, a->object_scale, a->object_load, hand_scale);
+      const std::vector<std::string> scale_warnings = ScaleWarnings(object, hand_scale);
+      for (const auto& w : scale_warnings) *ctx.err << "graspq plan: warning: " << w << "\n";
       PlanRequest request = a->request;
       request.table = !a->no_table;
       request.refine = !a->no_refine;
@@ -168,6 +173,8 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
 
       PlanJsonInput input{hand, object, scene, options, result, a->hand, a->object};
       nlohmann::json doc = PlanResultToJson(input);
+      doc["problem"]["object"]["repair"] = ObjectRepairJson(object);
+      doc["problem"]["object"]["scale_warnings"] = scale_warnings;
       std::vector<Eigen::Isometry3d> wrists;
       std::vector<Eigen::VectorXd> joints;
       for (const auto& g : result.grasps) {

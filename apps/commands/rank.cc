@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/command.h"
+#include "commands/object_options.h"
 #include "commands/rank.h"
 #include "commands/rank_output.h"
 #include "commands/rank_records.h"
@@ -288,6 +289,8 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
   CandidateSettings cs;
   cs.friction = a.friction;
   cs.robustness = a.scoring.robustness;
+  cs.repair = a.object_load.repair;
+  cs.object_size = a.object_load.size;
   CandidateParser parser(base, cs);
   const auto t0 = Clock::now();
 
@@ -492,6 +495,7 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
   // --pcr-method, --pgr-max-evaluations, --pgr-time-limit, --pgr-threads, --no-pgr (as `graspq score`); for hand
   // configurations the PGR budget defaults to the planner's (400 evaluations).
   AddRobustnessOptions(*cmd, &a->scoring.robustness);
+  AddObjectLoadOptions(*cmd, &a->object_load);
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunRank(*a, ctx); }; });
 }

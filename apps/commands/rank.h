@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands/command.h"
+#include "commands/object_options.h"
 #include "commands/rank_records.h"
 
 namespace graspq::app {
@@ -15,6 +16,7 @@ namespace graspq::app {
 /// The options of one `graspq rank` run (its flags; defaults are the CLI's).
 struct RankArgs {
   std::string candidates;
+  ObjectLoadArgs object_load;  // --repair, --object-size (hand configurations' mesh-file objects)
   std::string input_format = "auto";  // auto | json | jsonl
   std::string defaults_file;
   std::string measures = "Q_S,Q_F,Q_U,PCR,PGR";

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "commands/object_options.h"
 #include "graspq/experiments/csv.h"
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/wrench_space.h"
@@ -121,6 +122,10 @@ void ScoreHand(const Candidate& c, const RankScoring& s, json* item) {
   }
   (*item)["hand"] = g.hand_path;
   (*item)["object"] = g.object_spec;
+  if (g.object->report().repair.surface != objects::SurfaceSource::kInput) {
+    // The surface the evaluation used, when it is not the file as given (repaired or alpha-wrap proxy).
+    (*item)["object_repair"] = ObjectRepairJson(*g.object);
+  }
   (*item)["closing_status"] = e.closing_status;
   (*item)["retreat"] = e.retreat;
   (*item)["wrist_pose"] = {{"position", Vec(e.X_WH.translation())}, {"quaternion_wxyz", {r.w(), r.x(), r.y(), r.z()}},

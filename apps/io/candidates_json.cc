@@ -1,5 +1,7 @@
 #include "io/candidates_json.h"
 
+#include "commands/object_options.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -140,7 +142,15 @@ const HandGroup& CandidateParser::Group(const json& h, const std::string& where)
   kinematics::LoadOptions lo;
   lo.sidecar_path = sidecar;
   g.hand = std::make_unique<kinematics::HandModel>(kinematics::LoadHand(hand_path, lo));
-  g.object = std::make_unique<objects::ObjectModel>(experiments::LoadObjectSpec(object, scale, where + ".object"));
+  {
+    // Mesh repair and the alpha-wrap alpha from this hand's fingertip (commands/object_options.h).
+    ObjectLoadArgs load;
+    load.repair = settings_.repair;
+    load.size = settings_.object_size;
+    const HandScale hand_scale = ComputeHandScale(*g.hand);
+    g.object = std::make_unique<objects::ObjectModel>(
+        LoadObjectWithOptions(object, load, scale, &hand_scale, where + ".object"));
+  }
   if (h.contains("table_height")) {
     g.scene = planner::ObjectOnTable(*g.object, Number(h["table_height"], where + ".table_height"));
   }

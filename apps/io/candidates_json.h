@@ -53,6 +53,8 @@ struct Candidate {
 struct CandidateSettings {
   double friction = 0.5;         ///< μ of hand contacts unless the candidate gives one.
   RobustnessCliOptions robustness;  ///< PCR method and PGR budget overrides.
+  std::string repair = "auto";     ///< Mesh-file objects: objects::RepairMode name (--repair).
+  double object_size = 0.0;        ///< Mesh-file objects: > 0 scales the longest bounding-box edge to this [m].
 };
 
 /// Turns candidate JSON values into Candidates, loading (and caching) hand groups. Not thread-safe: one

@@ -52,6 +52,13 @@ bool IsGeneratedObjectSpec(const std::string& spec) {
 }
 
 objects::ObjectModel LoadObjectSpec(const std::string& spec, double scale, const std::string& what) {
+  objects::LoadOptions options;
+  options.scale = scale;
+  return LoadObjectSpec(spec, options, what);
+}
+
+objects::ObjectModel LoadObjectSpec(const std::string& spec, const objects::LoadOptions& options,
+                                    const std::string& what) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(spec, ec) && IsGeneratedObjectSpec(spec)) {
     const std::string k = Kind(spec);
@@ -68,8 +75,6 @@ objects::ObjectModel LoadObjectSpec(const std::string& spec, double scale, const
   }
   GRASPQ_THROW_UNLESS(std::filesystem::is_regular_file(spec, ec), what, " '", spec,
                       "' is neither a mesh file nor a generated object (", kUsage, ")");
-  objects::LoadOptions options;
-  options.scale = scale;
   return objects::LoadObject(spec, options);
 }
 

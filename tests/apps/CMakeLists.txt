@@ -84,3 +84,15 @@ graspq_add_test(view_cli_tests
     view_cli_test.cc
   LIBS graspq_app)
 add_dependencies(view_cli_tests graspq_cli)
+
+# `graspq plan` with the 3-finger gripper on CGAL demo meshes main refused (issue 12: repair, alpha-wrap
+# proxies, scale sanity). Not in the sanitizer build: three planner runs on ~10k-triangle proxies.
+if(NOT GRASPQ_SANITIZE)
+  graspq_add_test(real_mesh_plan_cli_tests
+    SOURCES
+      real_mesh_plan_cli_test.cc
+    LIBS graspq_app)
+  add_dependencies(real_mesh_plan_cli_tests graspq_cli)
+  target_compile_definitions(real_mesh_plan_cli_tests PRIVATE
+    GRASPQ_CGAL_MESHES_DIR="${PROJECT_BINARY_DIR}/tests/objects/cgal_data/data/meshes")
+endif()

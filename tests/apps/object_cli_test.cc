@@ -85,7 +85,8 @@ TEST(ObjectCli, BadInputExitsTwoWithAClearMessage) {
                         Case{"object info '" + empty_file + "'", "file is empty"},
                         Case{"object info '" + broken + "'", "truncated or corrupt"},
                         Case{"object info /usr/share/assimp/models/invalid/OutOfMemory.off", "OutOfMemory.off"},
-                        Case{"object info /usr/share/assimp/models/STL/triangle.stl", "open surface"},
+                        Case{"object info /usr/share/assimp/models/STL/triangle.stl --repair topology", "open surface"},
+                        Case{"object info /usr/share/assimp/models/STL/triangle.stl --repair fix", "--repair"},
                         Case{"object info " + Data("box_60x40x80mm.obj") + " --scale -2", "scale -2"},
                         Case{"object info " + Data("box_60x40x80mm.obj") + " --density 0", "density 0"},
                         Case{"object info", "mesh"}}) {

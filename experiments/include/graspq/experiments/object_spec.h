@@ -18,6 +18,10 @@ bool IsGeneratedObjectSpec(const std::string& spec);
 /// Throws InputError naming `what` (e.g. "--objects") and the spec for bad sizes, unknown names or
 /// unreadable / invalid meshes.
 objects::ObjectModel LoadObjectSpec(const std::string& spec, double scale = 1.0, const std::string& what = "object");
+/// Same with every loading option of a mesh file (scale, size, repair, mass); a generated object
+/// ignores them (it is built valid, in metres).
+objects::ObjectModel LoadObjectSpec(const std::string& spec, const objects::LoadOptions& options,
+                                    const std::string& what = "object");
 
 /// Expands an object list argument: a directory (its mesh files .obj .stl .off .ply, sorted by name) or a
 /// comma-separated list of specs. Throws InputError if a directory holds no mesh file or the list is empty.
