@@ -173,8 +173,6 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
 
       PlanJsonInput input{hand, object, scene, options, result, a->hand, a->object};
       nlohmann::json doc = PlanResultToJson(input);
-      doc["problem"]["object"]["repair"] = ObjectRepairJson(object);
-      doc["problem"]["object"]["scale_warnings"] = scale_warnings;
       std::vector<Eigen::Isometry3d> wrists;
       std::vector<Eigen::VectorXd> joints;
       for (const auto& g : result.grasps) {

@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "commands/object_options.h"
 #include "commands/tool_frame.h"
 #include "graspq/common/version.h"
 #include "io/grasp_json.h"
@@ -165,7 +166,10 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
           {"argument", in.object_arg},
           {"triangles", in.object.triangle_count()},
           {"center_of_mass_W", Vec3(p_WCm)},
-          {"torque_radius", in.object.torque_radius()}}},
+          {"torque_radius", in.object.torque_radius()},
+          // What was done to the mesh and which surface the planner used (commands/object_options.h).
+          {"repair", ObjectRepairJson(in.object)},
+          {"scale_warnings", ScaleWarnings(in.object, ComputeHandScale(in.hand))}}},
         {"X_WO", PoseJson(in.scene.X_WO)},
         {"obstacles", obstacles},
         {"objective", planner::ObjectiveName(o.objective)}}},

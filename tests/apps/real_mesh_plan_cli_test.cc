@@ -28,11 +28,15 @@ TEST(RealMeshPlan, GripperFindsForceClosureOnRepairedAndWrappedMeshes) {
     const char* mesh;
     const char* surface;
   };
-  for (const Case& c : {Case{"cow.off", "alpha_wrap_proxy"}, Case{"mushroom.off", "repaired"},
-                        Case{"camel.off", "alpha_wrap_proxy"}}) {
+  // The object floats (--no-table): on the table most of the gripper's pre-shapes around an 8 cm animal
+  // hit the table top within this sample budget (cow, man: none left).
+  for (const Case& c : {Case{"cow.off", "alpha_wrap_proxy"}, Case{"pig.off", "alpha_wrap_proxy"},
+                        Case{"man.off", "alpha_wrap_proxy"}, Case{"camel.off", "alpha_wrap_proxy"},
+                        Case{"mushroom.off", "repaired"}}) {
     SCOPED_TRACE(c.mesh);
     const auto r = RunCli("plan --hand '" + kGripper + "' --object '" + CgalMesh(c.mesh) +
-                          "' --object-size 0.08 --samples 120 --grasps 2 --time 60 --threads 2 --seed 3 --quiet");
+                          "' --object-size 0.08 --no-table --samples 2000 --grasps 2 --time 60 --threads 2 --seed 3 "
+                          "--quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json doc = json::parse(r.out);
     const json& rep = doc["problem"]["object"]["repair"];
