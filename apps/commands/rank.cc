@@ -426,7 +426,11 @@ int RunRank(const RankArgs& a, const CommandContext& ctx) {
     text = doc.dump(2) + "\n";
   }
   // Final results are complete here (`doc`, and the stream files): the place for further consumers.
-  if (!a.scene.empty()) WriteResultSceneFile(a.scene, doc, a.candidates, {"all"});
+  if (!a.scene.empty()) {
+    ViewOptions view;
+    view.grasp = "all";
+    WriteResultSceneFile(a.scene, doc, a.candidates, view);
+  }
   if (a.format == OutputFormat::kJson) {
     *ctx.out << text;
   } else {

@@ -28,7 +28,8 @@ std::string WithoutProgramName(const std::string& command) {
 
 TEST(RankRecords, AContactSetFailureHasAReproducerThatGraspqScoreScoresTheSame) {
   const std::string dir = test_support::ScratchDir();
-  app::CandidateParser parser(dir, {});
+  const app::CandidateSettings settings;
+  app::CandidateParser parser(dir, settings);
   const json c = {{"id", "fig1"}, {"grasp", ReadJson(std::string(GRASPQ_DATA_DIR) + "/grasps/fig1_three_contacts.json")}};
   app::Candidate cand = parser.Parse(c, 7, "x.jsonl: line 9");
   cand.line = 9;
@@ -59,7 +60,8 @@ TEST(RankRecords, AContactSetFailureHasAReproducerThatGraspqScoreScoresTheSame) 
 
 TEST(RankRecords, AHandConfigurationFailureHasAOneCandidateReproducer) {
   const std::string dir = test_support::ScratchDir();
-  app::CandidateParser parser(dir, {});
+  const app::CandidateSettings settings;
+  app::CandidateParser parser(dir, settings);
   parser.SetDefaults({{"hand", std::string(GRASPQ_DATA_DIR) + "/hands/adaptive_gripper_3f/adaptive_gripper_3f.urdf"},
                       {"object", "sphere:0.03"}},
                      "defaults");

@@ -130,7 +130,9 @@ TEST(ViewerBrowser, PlanPageLoadsWithoutErrorsAndReportsWhatItDrew) {
   EXPECT_EQ(stats.at("meshes"), std::to_string(MeshNodes(doc, 0)));
   EXPECT_EQ(stats.at("objects"), "1");
   EXPECT_EQ(stats.at("grasps"), std::to_string(plan["grasps"].size()));
-  if (plan["grasps"].size() > 1) EXPECT_NE(b.dom.find("id=\"graspq-grasp\""), std::string::npos) << "grasp selector";
+  if (plan["grasps"].size() > 1) {
+    EXPECT_NE(b.dom.find("id=\"graspq-grasp\""), std::string::npos) << "grasp selector";
+  }
   EXPECT_NE(b.dom.find("Q_U"), std::string::npos) << "measures panel";
 }
 
