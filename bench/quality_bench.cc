@@ -25,6 +25,7 @@
 #include "graspq/quality/realizable_forces.h"
 #include "graspq/quality/statics_force_set.h"
 #include "graspq/quality/wrench_space.h"
+#include "bench_grasps.h"
 
 namespace graspq::quality {
 namespace {
@@ -32,37 +33,7 @@ namespace {
 constexpr int kContactCounts[] = {3, 4, 5, 6, 8, 10, 15, 20, 30};
 constexpr int kEdges[] = {4, 8, 16, 0};  // 0: exact cones
 
-// A seeded force-closure grasp: nc contacts near a 40 mm sphere, inward normals perturbed, μ = 0.5,
-// f_max = 10 N, two or three contacts per actuator ("fingers"). The same nc gives the same contacts
-// for every m and space, so rows of one run compare methods on the same grasp.
-Grasp BenchGrasp(int nc, int m) {
-  std::mt19937 rng(1000 + nc);
-  std::normal_distribution<double> g;
-  for (;;) {
-    Grasp grasp;
-    for (int i = 0; i < nc; ++i) {
-      Contact c;
-      Eigen::Vector3d d(g(rng), g(rng), g(rng));
-      d.normalize();
-      c.p_WC = 0.04 * d;
-      c.n_WC = (-d + 0.2 * Eigen::Vector3d(g(rng), g(rng), g(rng))).normalized();
-      c.friction = 0.5;
-      c.max_force = 10.0;
-      grasp.contacts.push_back(c);
-    }
-    const int na = std::max(1, (nc + 1) / 2);
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(na, nc);
-    for (int j = 0; j < nc; ++j) A(std::min(j / 2, na - 1), j) = 1.0;
-    grasp.actuation = A;
-    grasp.cone.model = ConeModel::kExact;
-    if (ComputeEpsilon(grasp, WrenchSpace::kS).status != EpsilonStatus::kForceClosure) continue;
-    if (m > 0) {
-      grasp.cone.model = ConeModel::kLinear;
-      grasp.cone.edges = m;
-    }
-    return grasp;
-  }
-}
+using bench::BenchGrasp;
 
 WrenchSpace Space(int64_t k) {
   return k == 0 ? WrenchSpace::kS : k == 1 ? WrenchSpace::kF : WrenchSpace::kU;

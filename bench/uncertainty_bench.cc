@@ -2,40 +2,20 @@
 // on the same grasps, in one run: BM_Nominal, BM_WorstCaseBound (the certified bound alone: samples = 0),
 // BM_WorstCase (bound + 8 sampled extreme grasps for the upper bound), BM_WorstCaseIcr (+ the ICR radius).
 // Args: {nc, space (0 = S, 1 = U)}. Read the ratio of rows with the same args (bench/README.md).
-#include <random>
-
 #include <benchmark/benchmark.h>
 
+#include "bench_grasps.h"
 #include "graspq/quality/uncertainty.h"
 
 namespace graspq::quality {
 namespace {
 
-/// nc contacts on a 40 mm sphere, inward normals tilted at random, μ = 0.5, f_max = 10 N, 6-edge cones, two
-/// contacts per actuator: the first force-closure draw for a seed fixed by nc.
-Grasp BenchGrasp(int nc) {
-  std::mt19937 rng(2000 + nc);
-  std::normal_distribution<double> g;
-  for (;;) {
-    Grasp grasp;
-    for (int i = 0; i < nc; ++i) {
-      Contact c;
-      const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
-      c.p_WC = 0.04 * d;
-      c.n_WC = (-d + 0.2 * Eigen::Vector3d(g(rng), g(rng), g(rng))).normalized();
-      c.friction = 0.5;
-      c.max_force = 10.0;
-      grasp.contacts.push_back(c);
-    }
-    const int na = std::max(1, (nc + 1) / 2);
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(na, nc);
-    for (int j = 0; j < nc; ++j) A(std::min(j / 2, na - 1), j) = 1.0;
-    grasp.actuation = A;
-    grasp.cone.edges = 6;
-    grasp.reference_point = Eigen::Vector3d::Zero();
-    grasp.torque_radius = 0.04;
-    if (ComputeEpsilon(grasp, WrenchSpace::kS).status == EpsilonStatus::kForceClosure) return grasp;
-  }
+/// bench_quality's grasp of nc contacts (bench_grasps.h) with 6-edge cones, about the sphere's centre.
+Grasp UncertaintyGrasp(int nc) {
+  Grasp g = bench::BenchGrasp(nc, 6);
+  g.reference_point = Eigen::Vector3d::Zero();
+  g.torque_radius = 0.04;
+  return g;
 }
 
 WrenchSpace Space(int64_t k) { return k == 0 ? WrenchSpace::kS : WrenchSpace::kU; }
@@ -45,13 +25,13 @@ std::vector<ContactUncertainty> Uncertainty(int nc) {
 }
 
 void BM_Nominal(benchmark::State& state) {
-  const Grasp g = BenchGrasp(static_cast<int>(state.range(0)));
+  const Grasp g = UncertaintyGrasp(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(ComputeEpsilon(g, Space(state.range(1))).lower);
 }
 
 void RunWorstCase(benchmark::State& state, int samples, bool icr) {
   const int nc = static_cast<int>(state.range(0));
-  const Grasp g = BenchGrasp(nc);
+  const Grasp g = UncertaintyGrasp(nc);
   WorstCaseOptions o;
   o.samples = samples;
   o.icr = icr;
