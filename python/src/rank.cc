@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +56,13 @@ std::string OptionalString(py::handle obj, const char* name) {
   if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
   GRASPQ_THROW_UNLESS(py::hasattr(obj, "__fspath__"), name, ": expected a str, a path or None");
   return py::str(obj.attr("__fspath__")()).cast<std::string>();
+}
+
+/// A Python int (not a bool, not a float) as a 64-bit integer; InputError naming `name` otherwise.
+std::int64_t ToInteger(py::handle obj, const char* name) {
+  GRASPQ_THROW_UNLESS(py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj), name,
+                      ": expected an integer, got ", py::str(py::repr(obj)).cast<std::string>());
+  return obj.cast<std::int64_t>();
 }
 
 PyRankResult Rank(const app::RankArgs& args) {
@@ -114,7 +122,7 @@ void BindRank(py::module_& m) {
           a.measures = measures;
           a.sort_by = sort_by;
           if (!top.is_none()) {
-            const long k = top.cast<long>();
+            const std::int64_t k = ToInteger(top, "top");
             GRASPQ_THROW_UNLESS(k > 0, "top: must be a positive integer, got ", k);
             a.top_k = static_cast<std::size_t>(k);
           }
@@ -147,7 +155,9 @@ void BindRank(py::module_& m) {
           GRASPQ_THROW_UNLESS(max_queries > 0, "max_queries: must be positive, got ", max_queries);
           a.scoring.max_queries = max_queries;
           a.scoring.robustness.pcr_method = OptionalString(pcr_method, "pcr_method");
-          if (!pgr_max_evaluations.is_none()) a.scoring.robustness.pgr_max_evaluations = pgr_max_evaluations.cast<std::int64_t>();
+          if (!pgr_max_evaluations.is_none()) {
+            a.scoring.robustness.pgr_max_evaluations = ToInteger(pgr_max_evaluations, "pgr_max_evaluations");
+          }
           a.scoring.robustness.no_pgr = no_pgr;
           GRASPQ_THROW_UNLESS(input_format == "auto" || input_format == "json" || input_format == "jsonl",
                               "input_format: expected 'auto', 'json' or 'jsonl', got '", input_format, "'");

@@ -139,5 +139,9 @@ def test_rank_errors_are_value_errors(data_dir, tmp_path):
         graspq.rank([{"id": 1, "contactz": []}])
     with pytest.raises(ValueError, match="on_error"):
         graspq.rank(contact_set_candidates(data_dir), on_error="ignore")
+    with pytest.raises(ValueError, match="top: expected an integer"):
+        graspq.rank(contact_set_candidates(data_dir), top=1.5)
+    with pytest.raises(ValueError, match="top: must be a positive integer"):
+        graspq.rank(contact_set_candidates(data_dir), top=0)
     with pytest.raises(ValueError, match="no_such_file"):
         graspq.rank(str(tmp_path / "no_such_file.json"))
