@@ -117,8 +117,16 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")
       ->check(CLI::PositiveNumber);
   AddObjectLoadOptions(*cmd, &a->object_load);
-  cmd->add_option("--objective", a->request.objective, "qu (default), qf, qs, pcr, pgr or fc_pgr (force closure, then PGR)")
-      ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr"}));
+  cmd->add_option("--objective", a->request.objective, "qu (default), qf, qs, pcr, pgr, fc_pgr (force closure, then PGR) or robust_qu (the certified "
+                  "worst case of Q_U under contact uncertainty)")
+      ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr", "robust_qu"}));
+  cmd->add_option("--uncertainty", a->request.uncertainty_position,
+                  "robust_qu: contact position uncertainty [m] (default 0.001, the closing's contact tolerance)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--normal-uncertainty", a->request.uncertainty_normal_angle,
+                  "robust_qu: floor of each contact's normal uncertainty [rad] (otherwise the normal spread of its "
+                  "link's patch)")
+      ->check(CLI::Range(0.0, 1.5707));
   cmd->add_option("--grasps", a->request.grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
   cmd->add_option("--time", a->request.time, "Time budget [s]")->check(CLI::PositiveNumber);
   cmd->add_option("--samples", a->request.samples, "Sample budget")->check(CLI::PositiveNumber);

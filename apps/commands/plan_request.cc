@@ -20,6 +20,8 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   GRASPQ_THROW_UNLESS(limits && *limits != quality::ForceLimitModel::kGiven, "force_limits: expected \"paper\" or "
                       "\"statics\", got \"", r.force_limits, "\"");
   options.scoring.force_limits = *limits;
+  options.scoring.uncertainty_position = r.uncertainty_position;
+  options.scoring.uncertainty_normal_angle = r.uncertainty_normal_angle;
   options.refinement.enabled = r.refine;
   options.approach.enabled = r.approach;
   options.preshape.mode = r.preshape;

@@ -24,6 +24,10 @@ struct PlanRequest {
   /// Force limits of the measures: "paper" (Sec. III-C scalars) or "statics" (the hand's statics;
   /// quality/force_limits.h). The planner's default stays paper: see docs/measures.md (issue 22).
   std::string force_limits = "paper";
+  /// robust_qu: contact position uncertainty [m] (default: the closing's contact tolerance) and the floor
+  /// of the normal uncertainty [rad] (ScoringOptions::uncertainty_position / uncertainty_normal_angle).
+  double uncertainty_position = 1e-3;
+  double uncertainty_normal_angle = 0.0;
   bool table = true;             ///< the object rests on a table top (else it floats at the origin)
   double table_height = 0.0;     ///< table top height [m]
   bool refine = true;            ///< NLopt refinement

@@ -9,6 +9,7 @@
 #include "commands/tool_frame.h"
 #include "graspq/common/version.h"
 #include "io/grasp_json.h"
+#include "io/uncertainty_json.h"
 #include "io/planner_reproducer.h"
 #include "io/reproducer.h"
 
@@ -39,8 +40,9 @@ nlohmann::json EpsilonJson(const quality::EpsilonResult& r) {
   return j;
 }
 
-nlohmann::json MeasuresJson(const planner::GraspMeasures& m) {
+nlohmann::json MeasuresJson(const planner::GraspMeasures& m, const planner::ScoringOptions& scoring) {
   nlohmann::json j = {{"Q_S", EpsilonJson(m.q_s)}, {"Q_F", EpsilonJson(m.q_f)}, {"Q_U", EpsilonJson(m.q_u)}};
+  if (m.q_u_worst) j["Q_U"]["worst_case"] = WorstCaseToJson(*m.q_u_worst, planner::WorstCaseOptionsOf(scoring));
   if (m.pcr) {
     j["PCR"] = {{"value", m.pcr->value},
                 {"status", quality::PcrStatusName(m.pcr->status)},
@@ -93,7 +95,7 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
   j["q_preshape"] = Vec(g.q_preshape);
   j["activation"] = Vec(g.sample.activation);
   j["hand_contacts"] = hc;
-  j["measures"] = MeasuresJson(g.measures);
+  j["measures"] = MeasuresJson(g.measures, in.options.scoring);
   j["approach"] = {{"status", planner::ApproachStatusName(g.approach.status)},
                    {"success", g.approach.success},
                    {"checked", g.approach.status != planner::ApproachStatus::kNotChecked},
@@ -111,14 +113,23 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
                        {"actuator_effort_source", g.model.actuator_effort_source}};
   j["timings_s"] = {{"quality", g.times.quality}};
   // Feed this to `graspq score` (e.g. jq '.grasps[0].grasp' plan.json | graspq score -).
-  j["grasp"] = ScoreableGraspJson(g.model, in.options.scoring);
+  j["grasp"] = ScoreableGraspJson(g.model, in.options.scoring, g.measures.q_u_worst.has_value());
   return j;
 }
 
 }  // namespace
 
-nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::ScoringOptions& o) {
+nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::ScoringOptions& o,
+                                  bool with_uncertainty) {
   nlohmann::json j = GraspToJson(m.grasp);
+  if (with_uncertainty) {  // robust_qu: the contact uncertainty and worst-case options the planner used
+    const quality::WorstCaseOptions wo = planner::WorstCaseOptionsOf(o);
+    j["uncertainty"] = {{"samples", wo.samples}, {"seed", wo.seed}, {"icr", wo.icr}};
+    const auto u = planner::ContactUncertaintyOf(m, o);
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      j["contacts"][i]["uncertainty"] = {{"position", u[i].position}, {"normal_angle", u[i].normal_angle}};
+    }
+  }
   j["hand_jacobian"] = Rows(m.hand_jacobian);
   j["synergies"] = Rows(m.robustness.synergies);
   j["joint_stiffness"] = Vec(m.robustness.joint_stiffness.diagonal());
@@ -216,7 +227,16 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
                           : "realizable normal force from the joint torque limits (per finger)"},
         {"default_max_force_N", o.scoring.default_max_force},
         {"palm_max_force_N", o.scoring.palm_max_force},
-        {"normal", "inward (into the object)"}}},
+        {"normal", "inward (into the object)"},
+        {"uncertainty",
+         o.objective == planner::Objective::kRobustQU
+             ? nlohmann::json{{"position_m", o.scoring.uncertainty_position},
+                              {"normal_angle_floor_rad", o.scoring.uncertainty_normal_angle},
+                              {"normal_angle", "per contact: the largest angle between its normal and the normals of "
+                                               "its link's other patch points, at least the floor"},
+                              {"bound", "certified worst case of Q_U = Q_U lower bound - support shift "
+                                        "(docs/measures.md, Quality under uncertainty)"}}
+             : nlohmann::json(nullptr)}}},
       {"grasps", grasps},
       {"summary",
        {{"samples", s.samples},

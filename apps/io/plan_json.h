@@ -30,7 +30,10 @@ struct PlanJsonInput {
 /// The grasp document that `graspq score` reads (docs/formats/grasp.md) for one planned grasp model: the
 /// contact set with its conventions and actuation, the hand Jacobian and the robustness fields with the PGR
 /// budget the planner used.
-nlohmann::json ScoreableGraspJson(const planner::GraspModel& model, const planner::ScoringOptions& scoring);
+/// With `with_uncertainty` also the contact uncertainty of robust_qu (planner::ContactUncertaintyOf) and its
+/// worst-case options, so that `graspq score` computes the same worst case.
+nlohmann::json ScoreableGraspJson(const planner::GraspModel& model, const planner::ScoringOptions& scoring,
+                                  bool with_uncertainty = false);
 
 /// The whole `graspq plan` JSON document (without the pose conventions, which AddPoseConventions adds).
 nlohmann::json PlanResultToJson(const PlanJsonInput& input);

@@ -100,6 +100,9 @@ void PlannerOptions::Validate() const {
   preshape.Validate();
   closing.Validate();
   scoring.Validate();
+  GRASPQ_THROW_UNLESS(objective != Objective::kRobustQU || scoring.force_limits == quality::ForceLimitModel::kPaper,
+                      "objective robust_qu needs force limits paper (the worst-case bound does not cover statics "
+                      "yet)");
   refinement.Validate();
   approach.Validate();
 }
@@ -556,7 +559,9 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
     g.score = e.score;
     const auto t0 = Clock::now();
     try {
-      g.measures = ComputeMeasures(g.model, o.scoring, robust);
+      ScoringOptions measures_options = o.scoring;
+      measures_options.report_uncertainty |= o.objective == Objective::kRobustQU;
+      g.measures = ComputeMeasures(g.model, measures_options, robust);
     } catch (const std::exception& ex) {  // the grasp is dropped below, the failure kept
       final_failures[i] = FailureOf(e.index, "measures", e.eval);
       final_failures[i]->message = ex.what();

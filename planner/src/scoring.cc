@@ -1,5 +1,6 @@
 #include "graspq/planner/scoring.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -21,16 +22,17 @@ const char* ObjectiveName(Objective objective) {
     case Objective::kPCR: return "pcr";
     case Objective::kPGR: return "pgr";
     case Objective::kForceClosureThenPGR: return "fc_pgr";
+    case Objective::kRobustQU: return "robust_qu";
   }
   return "qu";
 }
 
 Objective ParseObjective(const std::string& name) {
   for (Objective o : {Objective::kQU, Objective::kQF, Objective::kQS, Objective::kPCR, Objective::kPGR,
-                      Objective::kForceClosureThenPGR}) {
+                      Objective::kForceClosureThenPGR, Objective::kRobustQU}) {
     if (name == ObjectiveName(o)) return o;
   }
-  throw InputError("unknown objective '" + name + "' (expected qu, qf, qs, pcr, pgr or fc_pgr)");
+  throw InputError("unknown objective '" + name + "' (expected qu, qf, qs, pcr, pgr, fc_pgr or robust_qu)");
 }
 
 bool NeedsRobustness(Objective objective) {
@@ -52,6 +54,14 @@ void ScoringOptions::Validate() const {
                       pgr_max_evaluations);
   GRASPQ_THROW_UNLESS(force_limits != quality::ForceLimitModel::kGiven,
                       "scoring.force_limits must be statics or paper, got given");
+  GRASPQ_THROW_UNLESS(std::isfinite(uncertainty_position) && uncertainty_position >= 0,
+                      "scoring.uncertainty_position must be >= 0 [m], got ", uncertainty_position);
+  GRASPQ_THROW_UNLESS(std::isfinite(uncertainty_normal_angle) && uncertainty_normal_angle >= 0 &&
+                          uncertainty_normal_angle < 1.5707963267948966,
+                      "scoring.uncertainty_normal_angle must be in [0, pi/2) [rad], got ", uncertainty_normal_angle);
+  GRASPQ_THROW_UNLESS(!report_uncertainty || force_limits == quality::ForceLimitModel::kPaper,
+                      "the worst case under contact uncertainty (robust_qu) needs force limits paper: statics is "
+                      "not covered by its bound yet");
   GRASPQ_THROW_UNLESS(std::isfinite(link_force_cap) && link_force_cap > 0,
                       "scoring.link_force_cap must be > 0 [N], got ", link_force_cap);
   cone.Validate();
@@ -237,6 +247,30 @@ void ScoreRobustness(double value, ObjectiveValue* v) {
 
 }  // namespace
 
+std::vector<quality::ContactUncertainty> ContactUncertaintyOf(const GraspModel& model, const ScoringOptions& options) {
+  const auto& contacts = model.grasp.contacts;
+  constexpr double kMaxAngle = 1.5707963267948966 * (1.0 - 1e-9);
+  std::vector<quality::ContactUncertainty> u(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    double angle = options.uncertainty_normal_angle;
+    for (std::size_t j = 0; j < contacts.size(); ++j) {
+      if (j == i || model.contact_links[j] != model.contact_links[i]) continue;
+      const double c = contacts[i].n_WC.normalized().dot(contacts[j].n_WC.normalized());
+      angle = std::max(angle, std::acos(std::clamp(c, -1.0, 1.0)));
+    }
+    u[i] = {options.uncertainty_position, std::min(angle, kMaxAngle)};
+  }
+  return u;
+}
+
+quality::WorstCaseOptions WorstCaseOptionsOf(const ScoringOptions& options) {
+  quality::WorstCaseOptions wo;
+  wo.epsilon = options.epsilon;
+  wo.samples = 8;
+  wo.icr = true;
+  return wo;
+}
+
 ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, const ScoringOptions& options,
                                  double threshold) {
   ObjectiveValue v;
@@ -281,6 +315,15 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
     return v;
   }
   v.score = v.epsilon->value;
+  if (objective == Objective::kRobustQU) {
+    // Theorem 2 of docs/measures.md: every grasp of the uncertainty set has Q_U ≥ L − Δ.
+    const double shift = quality::SupportShiftBound(ws, model.grasp.contacts, ContactUncertaintyOf(model, options));
+    v.score = quality::CertifiedWorstCaseLower(v.epsilon->lower, shift);
+    if (!(v.score > 0.0)) {
+      v.score = 0.0;
+      v.rejection = kRejectWorstCaseNotCertified;
+    }
+  }
   return v;
 }
 
@@ -289,6 +332,10 @@ GraspMeasures ComputeMeasures(const GraspModel& model, const ScoringOptions& opt
   m.q_s = quality::ComputeEpsilon(model.grasp, quality::WrenchSpace::kS, options.epsilon);
   m.q_f = quality::ComputeEpsilon(model.grasp, quality::WrenchSpace::kF, options.epsilon);
   m.q_u = quality::ComputeEpsilon(model.grasp, quality::WrenchSpace::kU, options.epsilon);
+  if (options.report_uncertainty) {
+    m.q_u_worst = quality::ComputeWorstCaseEpsilon(model.grasp, quality::WrenchSpace::kU,
+                                                   ContactUncertaintyOf(model, options), WorstCaseOptionsOf(options));
+  }
   if (robustness) {
     m.pcr = quality::ComputePcr(model.robustness, options.pcr);
     m.pgr = quality::ComputePgr(model.robustness, PgrOptionsFor(options));

@@ -26,10 +26,6 @@ double LargestForce(const ContactWrenchSet& set) {
 /// 2 sin(θ/2): the largest ‖R v − v‖ / ‖v‖ over rotations R by at most θ.
 double ChordFactor(double theta) { return 2.0 * std::sin(0.5 * theta); }
 
-/// The worst-case lower bound of a nominal certified lower bound L: L − Δ with Δ's own rounding covered.
-double ShiftedLower(double nominal_lower, double shift) {
-  return nominal_lower - shift * (1.0 + 1e-12) - 4.0 * std::numeric_limits<double>::epsilon() * nominal_lower;
-}
 
 /// A unit vector perpendicular to n, uniformly distributed on that circle.
 Eigen::Vector3d RandomPerpendicular(const Eigen::Vector3d& n, std::mt19937_64& rng) {
@@ -56,7 +52,7 @@ double IcrRadius(const WrenchSpaceModel& model, const std::vector<Contact>& cont
                  std::vector<ContactUncertainty> uncertainty, double nominal_lower, double threshold) {
   const auto lower_at = [&](double r) {
     for (auto& u : uncertainty) u.position = r;
-    return ShiftedLower(nominal_lower, SupportShiftBound(model, contacts, uncertainty));
+    return CertifiedWorstCaseLower(nominal_lower, SupportShiftBound(model, contacts, uncertainty));
   };
   if (!(lower_at(0.0) > threshold)) return 0.0;
   double lo = 0.0;
@@ -87,6 +83,10 @@ void WorstCaseOptions::Validate() const {
   GRASPQ_THROW_UNLESS(samples >= 0 && samples <= 1000000, "uncertainty.samples must be in [0, 1e6], got ", samples);
   GRASPQ_THROW_UNLESS(std::isfinite(icr_threshold) && icr_threshold >= 0.0,
                       "uncertainty.icr_threshold must be a finite number >= 0 [N], got ", icr_threshold);
+}
+
+double CertifiedWorstCaseLower(double nominal_lower, double support_shift) {
+  return nominal_lower - support_shift * (1.0 + 1e-12) - 4.0 * std::numeric_limits<double>::epsilon() * nominal_lower;
 }
 
 const char* ToString(WorstCaseStatus status) {
@@ -177,7 +177,7 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
     return out;
   }
   out.upper = nominal.upper;
-  const double certified = ShiftedLower(nominal.lower, out.support_shift);
+  const double certified = CertifiedWorstCaseLower(nominal.lower, out.support_shift);
   if (nominal.status == EpsilonStatus::kUndecided) {
     out.status = WorstCaseStatus::kUndecided;
   } else {

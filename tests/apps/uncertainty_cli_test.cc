@@ -132,6 +132,46 @@ TEST(UncertaintyCli, RankSortsByTheWorstCaseAndEqualsScore) {
   EXPECT_NE(bad.err.find("the worst case exists for Q_S, Q_F and Q_U only"), std::string::npos) << bad.err;
 }
 
+TEST(UncertaintyCli, PlanRobustQuScoresTheCertifiedWorstCaseThatGraspqScoreReproduces) {
+  const std::string hand = std::string("--hand '") + GRASPQ_DATA_DIR + "/hands/parallel_jaw/parallel_jaw.urdf'";
+  const std::string plan = "plan " + hand + " --object box:0.06x0.04x0.08 --samples 300 --grasps 2 --seed 1 --threads 1";
+  const auto r = RunCli(plan + " --objective robust_qu --uncertainty 0.0005");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["problem"]["objective"], "robust_qu");
+  EXPECT_EQ(doc["conventions"]["uncertainty"]["position_m"], 0.0005);
+  ASSERT_FALSE(doc["grasps"].empty());
+  for (const json& g : doc["grasps"]) {
+    const json& qu = g["measures"]["Q_U"];
+    ASSERT_TRUE(qu.contains("worst_case"));
+    const json& w = qu["worst_case"];
+    EXPECT_EQ(w["status"], "certified");
+    // The objective is the certified worst case, below the nominal Q_U.
+    EXPECT_EQ(g["score"].get<double>(), w["lower"].get<double>());
+    EXPECT_LT(w["lower"].get<double>(), qu["lower"].get<double>());
+    EXPECT_GT(w["icr_radius_m"].get<double>(), 0.0005);
+    for (const json& c : g["grasp"]["contacts"]) EXPECT_EQ(c["uncertainty"]["position"], 0.0005);
+    // `graspq score` on the grasp document computes the same worst case.
+    const auto s = RunCli("score -", g["grasp"].dump());
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const json ws = json::parse(s.out)["measures"]["Q_U"]["worst_case"];
+    EXPECT_EQ(ws["lower"], w["lower"]);
+    EXPECT_EQ(ws["upper"], w["upper"]);
+    EXPECT_EQ(ws["icr_radius_m"], w["icr_radius_m"]);
+  }
+  // A larger uncertainty can only lower the best worst case.
+  const auto big = RunCli(plan + " --objective robust_qu --uncertainty 0.002");
+  ASSERT_EQ(big.exit_code, 0) << big.err;
+  const json bd = json::parse(big.out);
+  if (!bd["grasps"].empty()) {
+    EXPECT_LE(bd["grasps"][0]["score"].get<double>(), doc["grasps"][0]["score"].get<double>());
+  }
+  // Statics is not covered by the bound: refused before any work.
+  const auto statics = RunCli(plan + " --objective robust_qu --force-limits statics");
+  EXPECT_EQ(statics.exit_code, 2);
+  EXPECT_NE(statics.err.find("robust_qu needs force limits paper"), std::string::npos) << statics.err;
+}
+
 TEST(UncertaintyCli, NoUncertaintyNoWorstCase) {
   const auto r = RunCli("score -", TriangleGrasp("m", 1.0).dump());
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -34,6 +34,7 @@
 #include "graspq/quality/grasp.h"
 #include "graspq/quality/realizable_forces.h"
 #include "graspq/quality/robustness.h"
+#include "graspq/quality/uncertainty.h"
 
 namespace graspq::planner {
 
@@ -47,9 +48,13 @@ enum class Objective {
   /// Lexicographic "force closure first, then PGR": grasps that are not force closure under Q_U are
   /// rejected; the survivors are ranked by PGR.
   kForceClosureThenPGR,
+  /// The certified worst case of Q_U over the contact uncertainty (ScoringOptions::uncertainty_position,
+  /// the patch's normal spread): Q_U's certified lower bound less the support shift Δ
+  /// (quality/uncertainty.h); grasps whose worst case is not certified positive are rejected.
+  kRobustQU,
 };
 
-/// "qu", "qf", "qs", "pcr", "pgr", "fc_pgr".
+/// "qu", "qf", "qs", "pcr", "pgr", "fc_pgr", "robust_qu".
 const char* ObjectiveName(Objective objective);
 /// Inverse of ObjectiveName; throws InputError listing the valid names.
 Objective ParseObjective(const std::string& name);
@@ -80,6 +85,15 @@ struct ScoringOptions {
   quality::PcrOptions pcr;            ///< PCR method and solver.
   /// PGR budget of combination evaluations during the search (0 = none: exhaustive with pruning).
   std::int64_t pgr_max_evaluations = 400;
+  /// Contact uncertainty of robust_qu (ContactUncertaintyOf): every contact anywhere within this radius
+  /// [m] of where the closing put it (default: the closing's default contact tolerance, 1 mm), ≥ 0.
+  double uncertainty_position = 1e-3;
+  /// Floor [rad] of each contact's normal uncertainty, which is otherwise the spread of the normals of its
+  /// link's patch points (the surface's normal variation over the patch); in [0, π/2).
+  double uncertainty_normal_angle = 0.0;
+  /// Also compute the worst case (with 8 sampled extreme grasps and the ICR radius) in ComputeMeasures
+  /// (GraspMeasures::q_u_worst). The planner sets it for robust_qu.
+  bool report_uncertainty = false;
   /// Throws InputError naming the field if a value is out of range.
   void Validate() const;
 };
@@ -114,6 +128,7 @@ inline constexpr const char* kRejectDegenerate = "degenerate_wrench_space";
 inline constexpr const char* kRejectNotForceClosure = "not_force_closure";
 inline constexpr const char* kRejectBound = "upper_bound_below_kth_best";
 inline constexpr const char* kRejectZeroRobustness = "zero_robustness";
+inline constexpr const char* kRejectWorstCaseNotCertified = "worst_case_not_certified";
 
 /// Value of the objective for one grasp.
 struct ObjectiveValue {
@@ -127,6 +142,15 @@ struct ObjectiveValue {
   int support_queries = 0;     ///< Support-function evaluations, bound included.
 };
 
+/// The contact uncertainty of a grasp model: position radius options.uncertainty_position for every
+/// contact; normal angle the largest angle between the contact's normal and the normals of the other
+/// contacts on its link (its patch points), at least options.uncertainty_normal_angle, below π/2.
+std::vector<quality::ContactUncertainty> ContactUncertaintyOf(const GraspModel& model, const ScoringOptions& options);
+
+/// The options of a returned grasp's worst case (GraspMeasures::q_u_worst): the scoring's Q_ε options, 8
+/// sampled extreme grasps (seed 1) for the upper bound, and the ICR radius.
+quality::WorstCaseOptions WorstCaseOptionsOf(const ScoringOptions& options);
+
 /// Evaluates `objective`. For qu/qf/qs (and the force-closure stage of fc_pgr): rank test of the wrench
 /// space (degenerate → rejected), then the certified upper bound min_u h(u) over the 12 directions ±e_i;
 /// if it is ≤ `threshold` the grasp cannot beat the current k-th best and is rejected without computing
@@ -137,6 +161,8 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
 /// Every measure of a returned grasp: Q_S, Q_F, Q_U always; PCR and PGR when `robustness` is true.
 struct GraspMeasures {
   quality::EpsilonResult q_s, q_f, q_u;
+  /// ScoringOptions::report_uncertainty: the worst case of Q_U over ContactUncertaintyOf.
+  std::optional<quality::WorstCaseResult> q_u_worst;
   std::optional<quality::PcrResult> pcr;
   std::optional<quality::PgrResult> pgr;
 };

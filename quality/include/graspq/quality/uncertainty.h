@@ -83,6 +83,10 @@ std::vector<double> ContactWrenchShifts(const WrenchSpaceModel& model, const std
 double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
                          const std::vector<ContactUncertainty>& uncertainty);
 
+/// The certified worst-case lower bound L − Δ of a nominal certified lower bound L and a support shift Δ,
+/// with the rounding of Δ's evaluation covered (may be ≤ 0: then it certifies nothing).
+double CertifiedWorstCaseLower(double nominal_lower, double support_shift);
+
 /// `nominal` with contact j moved by dp[j] (world, m) and its frame turned by R[j] (normal R n, tangent R t1),
 /// the reference point and torque radius fixed at `conventions`.
 Grasp PerturbGrasp(const Grasp& nominal, const WrenchConventions& conventions,
