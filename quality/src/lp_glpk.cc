@@ -86,12 +86,24 @@ bool PolishBasis(glp_prob* p, const LpConstraints& k, const Eigen::VectorXd& c, 
   return true;
 }
 
+/// GLPK keeps one environment per thread (allocated on first use, glp_init_env) that it frees only when
+/// the thread calls glp_free_env. Every thread that creates a GLPK problem registers this thread-local
+/// guard, so a planner worker thread does not leak its environment when it ends. Problems never outlive
+/// the thread that created them (each LP is built and solved inside one worker's evaluation).
+void ReleaseGlpkEnvironmentAtThreadExit() {
+  thread_local struct Guard {
+    ~Guard() { glp_free_env(); }
+  } guard;
+  (void)guard;
+}
+
 }  // namespace
 
 LpSolver::LpSolver(const LpConstraints& k) : impl_(std::make_unique<Impl>()) {
   const auto rows = static_cast<int>(k.A.rows());
   const auto cols = static_cast<int>(k.A.cols());
   GRASPQ_DEMAND(k.lo.size() == rows && k.hi.size() == rows && cols >= 1, "LP: inconsistent sizes");
+  ReleaseGlpkEnvironmentAtThreadExit();
   glp_term_out(GLP_OFF);  // the library never prints (GLPK's terminal output is per thread)
   impl_->rows = rows;
   impl_->cols = cols;
