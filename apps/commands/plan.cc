@@ -127,6 +127,14 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
                   "robust_qu: floor of each contact's normal uncertainty [rad] (otherwise the normal spread of its "
                   "link's patch)")
       ->check(CLI::Range(0.0, 1.5707));
+  cmd->add_option("--object-translation-uncertainty", a->request.uncertainty_object_translation,
+                  "robust_qu: the object's position error relative to the hand [m], on top of the contact uncertainty "
+                  "(default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--object-rotation-uncertainty", a->request.uncertainty_object_rotation,
+                  "robust_qu: the object's orientation error relative to the hand [rad] about the grasp's reference "
+                  "point (default 0)")
+      ->check(CLI::Range(0.0, 1.5707));
   cmd->add_option("--grasps", a->request.grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
   cmd->add_option("--time", a->request.time, "Time budget [s]")->check(CLI::PositiveNumber);
   cmd->add_option("--samples", a->request.samples, "Sample budget")->check(CLI::PositiveNumber);

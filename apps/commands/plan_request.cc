@@ -22,6 +22,7 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   options.scoring.force_limits = *limits;
   options.scoring.uncertainty_position = r.uncertainty_position;
   options.scoring.uncertainty_normal_angle = r.uncertainty_normal_angle;
+  options.scoring.uncertainty_object_pose = {r.uncertainty_object_translation, r.uncertainty_object_rotation};
   options.refinement.enabled = r.refine;
   options.approach.enabled = r.approach;
   options.preshape.mode = r.preshape;

@@ -28,6 +28,10 @@ struct PlanRequest {
   /// of the normal uncertainty [rad] (ScoringOptions::uncertainty_position / uncertainty_normal_angle).
   double uncertainty_position = 1e-3;
   double uncertainty_normal_angle = 0.0;
+  /// robust_qu: the object's pose error relative to the hand, translation [m] and rotation [rad]
+  /// (ScoringOptions::uncertainty_object_pose).
+  double uncertainty_object_translation = 0.0;
+  double uncertainty_object_rotation = 0.0;
   bool table = true;             ///< the object rests on a table top (else it floats at the origin)
   double table_height = 0.0;     ///< table top height [m]
   bool refine = true;            ///< NLopt refinement

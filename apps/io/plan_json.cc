@@ -125,6 +125,10 @@ nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::S
   if (with_uncertainty) {  // robust_qu: the contact uncertainty and worst-case options the planner used
     const quality::WorstCaseOptions wo = planner::WorstCaseOptionsOf(o);
     j["uncertainty"] = {{"samples", wo.samples}, {"seed", wo.seed}, {"icr", wo.icr}};
+    if (wo.object_pose.Active()) {
+      j["uncertainty"]["object_pose"] = {{"translation", wo.object_pose.translation},
+                                         {"rotation", wo.object_pose.rotation}};
+    }
     const auto u = planner::ContactUncertaintyOf(m, o);
     for (std::size_t i = 0; i < u.size(); ++i) {
       j["contacts"][i]["uncertainty"] = {{"position", u[i].position}, {"normal_angle", u[i].normal_angle}};
@@ -232,6 +236,8 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
          o.objective == planner::Objective::kRobustQU
              ? nlohmann::json{{"position_m", o.scoring.uncertainty_position},
                               {"normal_angle_floor_rad", o.scoring.uncertainty_normal_angle},
+                              {"object_pose", {{"translation_m", o.scoring.uncertainty_object_pose.translation},
+                                               {"rotation_rad", o.scoring.uncertainty_object_pose.rotation}}},
                               {"normal_angle", "per contact: the largest angle between its normal and the normals of "
                                                "its link's other patch points, at least the floor"},
                               {"bound", "certified worst case of Q_U = Q_U lower bound - support shift "

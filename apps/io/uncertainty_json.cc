@@ -26,7 +26,8 @@ void ReadContactUncertainty(const json& j, const std::string& source, const std:
     bool known = false;
     for (const auto& a : allowed) known = known || a == key;
     GRASPQ_THROW_UNLESS(known, source, ": ", path, ".", key, ": unknown field (expected one of position, ",
-                        "normal_angle", allowed.size() > 2 ? ", samples, seed, icr, icr_threshold" : "", ")");
+                        "normal_angle", allowed.size() > 2 ? ", samples, seed, icr, icr_threshold, object_pose" : "",
+                        ")");
   }
   if (j.contains("position")) {
     const double r = NumberField(j["position"], source, path + ".position");
@@ -39,6 +40,29 @@ void ReadContactUncertainty(const json& j, const std::string& source, const std:
                         ".normal_angle: must be in [0, pi/2) rad (below 90 degrees), got ", t);
     u->normal_angle = t;
   }
+}
+
+/// {"translation": τ (file length unit), "rotation": φ [rad]}, either may be absent (0).
+quality::ObjectPoseUncertainty ReadObjectPose(const json& j, const std::string& source, double length_to_m) {
+  const std::string path = "uncertainty.object_pose";
+  GRASPQ_THROW_UNLESS(j.is_object(), source, ": ", path, ": expected an object, got ", j.dump());
+  quality::ObjectPoseUncertainty pose;
+  for (const auto& [key, value] : j.items()) {
+    GRASPQ_THROW_UNLESS(key == "translation" || key == "rotation", source, ": ", path, ".", key,
+                        ": unknown field (expected translation, rotation)");
+  }
+  if (j.contains("translation")) {
+    const double t = NumberField(j["translation"], source, path + ".translation");
+    GRASPQ_THROW_UNLESS(t >= 0.0, source, ": ", path, ".translation: must be a number >= 0, got ", t);
+    pose.translation = t * length_to_m;
+  }
+  if (j.contains("rotation")) {
+    const double r = NumberField(j["rotation"], source, path + ".rotation");
+    GRASPQ_THROW_UNLESS(r >= 0.0 && r < kHalfPi, source, ": ", path,
+                        ".rotation: must be in [0, pi/2) rad (below 90 degrees), got ", r);
+    pose.rotation = r;
+  }
+  return pose;
 }
 
 json Vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -55,7 +79,8 @@ std::optional<UncertaintySpec> ParseUncertainty(const json& doc, const std::stri
   if (doc.contains("uncertainty")) {
     const json& u = doc["uncertainty"];
     ReadContactUncertainty(u, source, "uncertainty", length_to_m,
-                           {"position", "normal_angle", "samples", "seed", "icr", "icr_threshold"}, &all);
+                           {"position", "normal_angle", "samples", "seed", "icr", "icr_threshold", "object_pose"}, &all);
+    if (u.contains("object_pose")) spec.options.object_pose = ReadObjectPose(u["object_pose"], source, length_to_m);
     if (u.contains("samples")) {
       GRASPQ_THROW_UNLESS(u["samples"].is_number_integer() && u["samples"].get<long long>() >= 0 &&
                               u["samples"].get<long long>() <= 1000000,
@@ -114,6 +139,16 @@ json WorstCaseToJson(const quality::WorstCaseResult& r, const quality::WorstCase
             {"uncertainty", {{"position_m", positions}, {"normal_angle_rad", angles}}},
             {"bound", "certified lower = nominal lower - support_shift (docs/measures.md, Quality under "
                       "uncertainty); upper = min certified upper of the nominal and the sampled extreme grasps"}};
+  if (r.object_pose.Active()) {
+    json cp = json::array();
+    json ca = json::array();
+    for (const auto& u : r.combined) {
+      cp.push_back(u.position);
+      ca.push_back(u.normal_angle);
+    }
+    j["object_pose"] = {{"translation_m", r.object_pose.translation}, {"rotation_rad", r.object_pose.rotation}};
+    j["combined_uncertainty"] = {{"position_m", cp}, {"normal_angle_rad", ca}};
+  }
   if (r.icr_radius) {
     j["icr_radius_m"] = *r.icr_radius;
     j["icr_threshold"] = options.icr_threshold;

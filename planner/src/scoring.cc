@@ -59,6 +59,7 @@ void ScoringOptions::Validate() const {
   GRASPQ_THROW_UNLESS(std::isfinite(uncertainty_normal_angle) && uncertainty_normal_angle >= 0 &&
                           uncertainty_normal_angle < 1.5707963267948966,
                       "scoring.uncertainty_normal_angle must be in [0, pi/2) [rad], got ", uncertainty_normal_angle);
+  uncertainty_object_pose.Validate();
   GRASPQ_THROW_UNLESS(!report_uncertainty || force_limits == quality::ForceLimitModel::kPaper,
                       "the worst case under contact uncertainty (robust_qu) needs force limits paper: statics is "
                       "not covered by its bound yet");
@@ -206,6 +207,8 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
 
 namespace {
 
+constexpr double kHalfPi = 1.5707963267948966;
+
 quality::WrenchSpace SpaceOf(Objective objective) {
   switch (objective) {
     case Objective::kQF: return quality::WrenchSpace::kF;
@@ -268,6 +271,7 @@ quality::WorstCaseOptions WorstCaseOptionsOf(const ScoringOptions& options) {
   wo.epsilon = options.epsilon;
   wo.samples = 8;
   wo.icr = true;
+  wo.object_pose = options.uncertainty_object_pose;
   return wo;
 }
 
@@ -317,8 +321,17 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
   v.score = v.epsilon->value;
   if (objective == Objective::kRobustQU) {
     // Theorem 2 of docs/measures.md: every grasp of the uncertainty set has Q_U ≥ L − Δ.
-    const double shift = quality::SupportShiftBound(ws, model.grasp.contacts, ContactUncertaintyOf(model, options));
-    v.score = quality::CertifiedWorstCaseLower(v.epsilon->lower, shift);
+    // The object-pose uncertainty adds to every contact's angle; a sum at π/2 or above certifies nothing.
+    std::vector<quality::ContactUncertainty> u = ContactUncertaintyOf(model, options);
+    bool bounded = true;
+    for (const auto& c : u) bounded = bounded && c.normal_angle + options.uncertainty_object_pose.rotation < kHalfPi;
+    v.score = 0.0;
+    if (bounded) {
+      u = quality::CombineObjectPoseUncertainty(model.grasp.contacts, ws.conventions.reference_point, u,
+                                                options.uncertainty_object_pose);
+      const double shift = quality::SupportShiftBound(ws, model.grasp.contacts, u);
+      v.score = quality::CertifiedWorstCaseLower(v.epsilon->lower, shift);
+    }
     if (!(v.score > 0.0)) {
       v.score = 0.0;
       v.rejection = kRejectWorstCaseNotCertified;

@@ -151,7 +151,8 @@ void BindPlanner(py::module_& m) {
   const app::PlanRequest d;
   m.def("plan", [](const PyHand& hand, const PyObject& object, const std::string& objective, int grasps, double time,
                    int samples, std::uint64_t seed, int threads, double friction, const std::string& force_limits, double uncertainty,
-                   double normal_uncertainty, bool table,
+                   double normal_uncertainty, double object_translation_uncertainty,
+                   double object_rotation_uncertainty, bool table,
                    double table_height,
                    bool refine, bool approach, const std::string& preshape, int synergies) {
           app::PlanRequest r;
@@ -165,6 +166,8 @@ void BindPlanner(py::module_& m) {
           r.force_limits = force_limits;
           r.uncertainty_position = uncertainty;
           r.uncertainty_normal_angle = normal_uncertainty;
+          r.uncertainty_object_translation = object_translation_uncertainty;
+          r.uncertainty_object_rotation = object_rotation_uncertainty;
           r.table = table;
           r.table_height = table_height;
           r.refine = refine;
@@ -177,11 +180,13 @@ void BindPlanner(py::module_& m) {
         py::arg("grasps") = d.grasps, py::arg("time") = d.time, py::arg("samples") = d.samples,
         py::arg("seed") = d.seed, py::arg("threads") = d.threads, py::arg("friction") = d.friction, py::arg("force_limits") = d.force_limits,
         py::arg("uncertainty") = d.uncertainty_position, py::arg("normal_uncertainty") = d.uncertainty_normal_angle,
+        py::arg("object_translation_uncertainty") = d.uncertainty_object_translation,
+        py::arg("object_rotation_uncertainty") = d.uncertainty_object_rotation,
         py::arg("table") = d.table, py::arg("table_height") = d.table_height, py::arg("refine") = d.refine,
         py::arg("approach") = d.approach, py::arg("preshape") = d.preshape, py::arg("synergies") = d.synergies,
         "Plans grasps of `object` with `hand` as `graspq plan` does (same defaults, same seed -> same grasps): "
         "objective qu|qf|qs|pcr|pgr|fc_pgr|robust_qu, grasps to return, time budget [s], sample budget, seed, threads "
-        "(0 = all cores), friction, force_limits (paper|statics), uncertainty [m] and normal_uncertainty [rad] (robust_qu), table (the object rests on a table top at table_height [m]; False: at the "
+        "(0 = all cores), friction, force_limits (paper|statics), uncertainty [m] and normal_uncertainty [rad] (robust_qu), object_translation_uncertainty [m] and object_rotation_uncertainty [rad] (robust_qu: the object's pose error), table (the object rests on a table top at table_height [m]; False: at the "
         "origin), refine (NLopt), approach (OMPL check), preshape (auto|actuators|<synergy basis>), synergies "
         "(nz). Releases the GIL. Raises ValueError for invalid options.");
 }

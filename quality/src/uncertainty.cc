@@ -49,10 +49,12 @@ Eigen::Vector3d RandomUnit(std::mt19937_64& rng) {
 /// The largest uniform position radius r (normal angles as given) whose certified worst case stays
 /// above `threshold`: Δ(r) is continuous and increasing, so bisection on L − Δ(r) > threshold.
 double IcrRadius(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
-                 std::vector<ContactUncertainty> uncertainty, double nominal_lower, double threshold) {
+                 std::vector<ContactUncertainty> uncertainty, const ObjectPoseUncertainty& pose, double nominal_lower,
+                 double threshold) {
   const auto lower_at = [&](double r) {
     for (auto& u : uncertainty) u.position = r;
-    return CertifiedWorstCaseLower(nominal_lower, SupportShiftBound(model, contacts, uncertainty));
+    const auto combined = CombineObjectPoseUncertainty(contacts, model.conventions.reference_point, uncertainty, pose);
+    return CertifiedWorstCaseLower(nominal_lower, SupportShiftBound(model, contacts, combined));
   };
   if (!(lower_at(0.0) > threshold)) return 0.0;
   double lo = 0.0;
@@ -78,8 +80,35 @@ void ContactUncertainty::Validate(int index) const {
                       normal_angle);
 }
 
+void ObjectPoseUncertainty::Validate() const {
+  GRASPQ_THROW_UNLESS(std::isfinite(translation) && translation >= 0.0,
+                      "uncertainty.object_pose.translation must be a finite number >= 0, got ", translation);
+  GRASPQ_THROW_UNLESS(std::isfinite(rotation) && rotation >= 0.0 && rotation < 0.5 * kPi,
+                      "uncertainty.object_pose.rotation must be in [0, pi/2) rad (below 90 degrees), got ", rotation);
+}
+
+std::vector<ContactUncertainty> CombineObjectPoseUncertainty(const std::vector<Contact>& contacts,
+                                                             const Eigen::Vector3d& c,
+                                                             const std::vector<ContactUncertainty>& uncertainty,
+                                                             const ObjectPoseUncertainty& pose) {
+  GRASPQ_THROW_UNLESS(uncertainty.size() == contacts.size(), "uncertainty: one entry per contact expected (",
+                      contacts.size(), "), got ", uncertainty.size());
+  std::vector<ContactUncertainty> out = uncertainty;
+  if (!pose.Active()) return out;
+  for (std::size_t j = 0; j < out.size(); ++j) {
+    // ‖(Rᵀ − I)(p − c) − Rᵀt‖ ≤ 2 sin(φ/2)·‖p − c‖ + τ; frame angles add along SO(3)'s geodesics.
+    out[j].position += pose.translation + ChordFactor(pose.rotation) * (contacts[j].p_WC - c).norm();
+    out[j].normal_angle += pose.rotation;
+    GRASPQ_THROW_UNLESS(out[j].normal_angle < 0.5 * kPi, "contact ", j,
+                        ": uncertainty.normal_angle + object_pose.rotation must stay below pi/2 rad, got ",
+                        out[j].normal_angle);
+  }
+  return out;
+}
+
 void WorstCaseOptions::Validate() const {
   epsilon.Validate();
+  object_pose.Validate();
   GRASPQ_THROW_UNLESS(samples >= 0 && samples <= 1000000, "uncertainty.samples must be in [0, 1e6], got ", samples);
   GRASPQ_THROW_UNLESS(std::isfinite(icr_threshold) && icr_threshold >= 0.0,
                       "uncertainty.icr_threshold must be a finite number >= 0 [N], got ", icr_threshold);
@@ -166,8 +195,11 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
   WorstCaseResult out;
   out.space = space;
   out.uncertainty = uncertainty;
+  out.object_pose = options.object_pose;
+  out.combined =
+      CombineObjectPoseUncertainty(grasp.contacts, model.conventions.reference_point, uncertainty, options.object_pose);
   out.conventions = model.conventions;
-  out.support_shift = SupportShiftBound(model, grasp.contacts, uncertainty);
+  out.support_shift = SupportShiftBound(model, grasp.contacts, out.combined);
   out.nominal = ComputeEpsilon(model, options.epsilon);
   const EpsilonResult& nominal = out.nominal;
   if (nominal.status == EpsilonStatus::kNotForceClosure || nominal.status == EpsilonStatus::kDegenerate ||
@@ -185,17 +217,30 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
     out.lower = std::max(0.0, certified);
   }
 
-  // Upper bound: explicit grasps at the extreme points of the set (every contact moved by exactly r_j in a
-  // random direction, its frame tilted by exactly θ_j about a random axis perpendicular to the normal).
+  // Upper bound: explicit grasps at the extreme points of the set. With an object-pose uncertainty the
+  // object is first moved by exactly τ and turned by exactly φ about a random axis (seen from the object:
+  // every contact p ↦ Rᵀ(p − c − t) + c, frames turned by Rᵀ); then every contact is moved by exactly r_j
+  // in a random direction and its frame tilted by exactly θ_j about a random axis perpendicular to the
+  // normal. Every sample is a member of the set.
   std::mt19937_64 rng(options.seed);
   const std::size_t nc = grasp.contacts.size();
+  const Eigen::Vector3d& c = model.conventions.reference_point;
   std::vector<Eigen::Vector3d> dp(nc);
   std::vector<Eigen::Matrix3d> R(nc);
   for (int k = 0; k < options.samples; ++k) {
+    Eigen::Matrix3d pose_R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d pose_t = Eigen::Vector3d::Zero();
+    if (options.object_pose.Active()) {
+      pose_R = Eigen::AngleAxisd(options.object_pose.rotation, RandomUnit(rng)).toRotationMatrix();
+      pose_t = options.object_pose.translation * RandomUnit(rng);
+    }
     for (std::size_t j = 0; j < nc; ++j) {
-      const Eigen::Vector3d n = ContactFrame(grasp.contacts[j]).col(2);
-      dp[j] = uncertainty[j].position * RandomUnit(rng);
-      R[j] = Eigen::AngleAxisd(uncertainty[j].normal_angle, RandomPerpendicular(n, rng)).toRotationMatrix();
+      const Eigen::Vector3d p = grasp.contacts[j].p_WC;
+      const Eigen::Vector3d moved = pose_R.transpose() * (p - c - pose_t) + c;
+      const Eigen::Vector3d n = pose_R.transpose() * ContactFrame(grasp.contacts[j]).col(2);
+      dp[j] = moved - p + uncertainty[j].position * RandomUnit(rng);
+      R[j] = Eigen::AngleAxisd(uncertainty[j].normal_angle, RandomPerpendicular(n, rng)).toRotationMatrix() *
+             pose_R.transpose();
     }
     const Grasp perturbed = PerturbGrasp(grasp, model.conventions, dp, R);
     const EpsilonResult r = ComputeEpsilon(perturbed, space, options.epsilon);
@@ -218,7 +263,8 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
   if (out.status == WorstCaseStatus::kNotRobust) out.upper = 0.0;
   if (options.icr) {
     out.icr_radius = nominal.status == EpsilonStatus::kForceClosure
-                         ? IcrRadius(model, grasp.contacts, uncertainty, nominal.lower, options.icr_threshold)
+                         ? IcrRadius(model, grasp.contacts, uncertainty, options.object_pose, nominal.lower,
+                                     options.icr_threshold)
                          : 0.0;
   }
   return out;

@@ -73,6 +73,27 @@ TEST(UncertaintyCli, LengthUnitOfTheFileAppliesToThePositionRadius) {
   EXPECT_EQ(wb["uncertainty"]["position_m"][0], 0.001);
 }
 
+TEST(UncertaintyCli, ObjectPoseUncertaintyInTheFileLengthUnitWidensEveryContactsSet) {
+  json mm = TriangleGrasp("mm", 1000.0);
+  mm["uncertainty"] = {{"position", 1.0}, {"samples", 4}, {"object_pose", {{"translation", 1.0}, {"rotation", 0.01}}}};
+  const auto r = RunCli("score -", mm.dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json w = json::parse(r.out)["measures"]["Q_F"]["worst_case"];
+  EXPECT_EQ(w["object_pose"]["translation_m"], 0.001);
+  EXPECT_EQ(w["object_pose"]["rotation_rad"], 0.01);
+  EXPECT_EQ(w["uncertainty"]["position_m"][0], 0.001);  // the contacts' own set
+  // combined: r + τ + 2 sin(φ/2)·‖p − c‖ with ‖p − c‖ = 0.05 m, θ + φ.
+  EXPECT_NEAR(w["combined_uncertainty"]["position_m"][0].get<double>(), 0.002 + 2 * std::sin(0.005) * 0.05, 1e-15);
+  EXPECT_EQ(w["combined_uncertainty"]["normal_angle_rad"][0], 0.01);
+  json plain = mm;
+  plain["uncertainty"].erase("object_pose");
+  const auto p = RunCli("score -", plain.dump());
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const json wp = json::parse(p.out)["measures"]["Q_F"]["worst_case"];
+  EXPECT_FALSE(wp.contains("object_pose"));
+  EXPECT_LT(w["lower"].get<double>(), wp["lower"].get<double>());
+}
+
 TEST(UncertaintyCli, BadUncertaintyIsExitTwoNamingTheField) {
   const auto run = [](const json& unc, int contact = -1) {
     json g = TriangleGrasp("m", 1.0);
@@ -95,6 +116,13 @@ TEST(UncertaintyCli, BadUncertaintyIsExitTwoNamingTheField) {
       {{{"icr", "yes"}}, -1, "uncertainty.icr: expected true or false"},
       {{{"position", "big"}}, 1, "contacts[1].uncertainty.position: expected a number"},
       {{{"samples", 3}}, 0, "contacts[0].uncertainty.samples: unknown field"},
+      {{{"object_pose", {{"rotation", 1.6}}}}, -1, "uncertainty.object_pose.rotation: must be in [0, pi/2)"},
+      {{{"object_pose", {{"translation", -1}}}}, -1, "uncertainty.object_pose.translation: must be a number >= 0"},
+      {{{"object_pose", {{"shift", 1}}}}, -1, "uncertainty.object_pose.shift: unknown field"},
+      {{{"object_pose", 0.1}}, -1, "uncertainty.object_pose: expected an object"},
+      {{{"normal_angle", 0.9}, {"object_pose", {{"rotation", 0.7}}}}, -1,
+       "uncertainty.normal_angle + object_pose.rotation must stay below pi/2"},
+      {{{"object_pose", {{"rotation", 0.1}}}}, 0, "contacts[0].uncertainty.object_pose: unknown field"},
   };
   for (const auto& c : cases) {
     const auto r = run(c.unc, c.contact);
@@ -166,6 +194,19 @@ TEST(UncertaintyCli, PlanRobustQuScoresTheCertifiedWorstCaseThatGraspqScoreRepro
   if (!bd["grasps"].empty()) {
     EXPECT_LE(bd["grasps"][0]["score"].get<double>(), doc["grasps"][0]["score"].get<double>());
   }
+  // An object-pose uncertainty widens every contact's set; graspq score reproduces it from the grasp document.
+  const auto pose = RunCli(plan + " --objective robust_qu --uncertainty 0.0005 --object-translation-uncertainty 0.0001 "
+                                  "--object-rotation-uncertainty 0.001");
+  ASSERT_EQ(pose.exit_code, 0) << pose.err;
+  const json pd = json::parse(pose.out);
+  EXPECT_EQ(pd["conventions"]["uncertainty"]["object_pose"]["translation_m"], 0.0001);
+  ASSERT_FALSE(pd["grasps"].empty());
+  const json& pg = pd["grasps"][0];
+  EXPECT_LT(pg["score"].get<double>(), doc["grasps"][0]["score"].get<double>());
+  EXPECT_EQ(pg["grasp"]["uncertainty"]["object_pose"]["rotation"], 0.001);
+  const auto ps = RunCli("score -", pg["grasp"].dump());
+  ASSERT_EQ(ps.exit_code, 0) << ps.err;
+  EXPECT_EQ(json::parse(ps.out)["measures"]["Q_U"]["worst_case"]["lower"], pg["measures"]["Q_U"]["worst_case"]["lower"]);
   // Statics is not covered by the bound: refused before any work.
   const auto statics = RunCli(plan + " --objective robust_qu --force-limits statics");
   EXPECT_EQ(statics.exit_code, 2);

@@ -255,5 +255,114 @@ TEST(WorstCaseEpsilon, BadInputNamesTheField) {
   EXPECT_NE(message(Uniform(3, 0.0, 0.0), o).find("uncertainty.samples"), std::string::npos);
 }
 
+/// The object moved rigidly relative to the hand (seen from the object: the hand moved by the inverse
+/// motion, p ↦ Rᵀ(p − c − t) + c, frames turned by Rᵀ), then every contact by its own perturbation.
+Grasp RigidlyPerturbed(const Grasp& g, const WrenchConventions& conv, const ObjectPoseUncertainty& pose, double r,
+                       double theta, std::mt19937_64& rng, bool extreme) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const auto unit = [&] { return Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).normalized(); };
+  const Eigen::Matrix3d Rp =
+      Eigen::AngleAxisd(extreme ? pose.rotation : pose.rotation * u01(rng), unit()).toRotationMatrix();
+  const Eigen::Vector3d t = (extreme ? pose.translation : pose.translation * std::cbrt(u01(rng))) * unit();
+  const Eigen::Vector3d& c = conv.reference_point;
+  std::vector<Eigen::Vector3d> dp;
+  std::vector<Eigen::Matrix3d> R;
+  for (const Contact& k : g.contacts) {
+    const double rr = extreme ? r : r * std::cbrt(u01(rng));
+    const double aa = extreme ? theta : theta * u01(rng);
+    dp.push_back(Rp.transpose() * (k.p_WC - c - t) + c - k.p_WC + rr * unit());
+    R.push_back(Eigen::AngleAxisd(aa, unit()).toRotationMatrix() * Rp.transpose());
+  }
+  return PerturbGrasp(g, conv, dp, R);
+}
+
+TEST(WorstCaseEpsilon, ObjectPoseCombinedSetCoversEveryRigidMotion) {
+  Grasp g = TriangleGrasp(0.05, 0.8, 10.0);
+  g.contacts[0].p_WC.z() = 0.03;  // contacts at different distances from c
+  const Eigen::Vector3d c(0.01, -0.02, 0.0);
+  const ObjectPoseUncertainty pose{0.002, 0.1};
+  const auto combined = CombineObjectPoseUncertainty(g.contacts, c, Uniform(3, 0.001, 0.02), pose);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).normalized();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(pose.rotation, axis).toRotationMatrix();
+    const Eigen::Vector3d t = pose.translation * Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).normalized();
+    for (std::size_t j = 0; j < 3; ++j) {
+      const Eigen::Vector3d& p = g.contacts[j].p_WC;
+      const double moved = (R.transpose() * (p - c - t) + c - p).norm();
+      ASSERT_LE(moved, combined[j].position - 0.001 + 1e-15) << "motion " << k << ", contact " << j;
+      ASSERT_LE(Eigen::AngleAxisd(R.transpose()).angle(), combined[j].normal_angle - 0.02 + 1e-15);
+    }
+  }
+  // Tight: a rotation about an axis ⟂ (p − c), the translation along the displacement, reach the bound.
+  const Eigen::Vector3d arm = g.contacts[1].p_WC - c;
+  const Eigen::Vector3d axis = arm.unitOrthogonal();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(pose.rotation, axis).toRotationMatrix();
+  const Eigen::Vector3d d = (R.transpose() - Eigen::Matrix3d::Identity()) * arm;
+  const Eigen::Vector3d t = -pose.translation * (R * d.normalized());
+  const double moved = (R.transpose() * (arm - t) - arm).norm();
+  EXPECT_NEAR(moved, combined[1].position - 0.001, 1e-15);
+  EXPECT_NEAR(combined[1].position, 0.001 + 0.002 + 2 * std::sin(0.05) * arm.norm(), 1e-16);
+  EXPECT_DOUBLE_EQ(combined[1].normal_angle, 0.12);
+}
+
+TEST(WorstCaseEpsilon, ObjectPoseBoundNeverAboveRigidlyPerturbedGrasps) {
+  const Grasp g = TriangleGrasp(0.05, 0.8, 10.0);
+  WorstCaseOptions o;
+  o.samples = 8;
+  o.object_pose = {0.001, 0.03};
+  const double r = 0.001;
+  const double theta = 0.02;
+  const WorstCaseResult w = ComputeWorstCaseEpsilon(g, WrenchSpace::kF, Uniform(3, r, theta), o);
+  ASSERT_EQ(w.status, WorstCaseStatus::kCertified);
+  const WorstCaseResult own = ComputeWorstCaseEpsilon(g, WrenchSpace::kF, Uniform(3, r, theta));
+  EXPECT_LT(w.lower, own.lower) << "the pose error must cost something";
+  EXPECT_DOUBLE_EQ(w.combined[0].normal_angle, theta + 0.03);
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < kPerturbations / 10; ++k) {
+    const Grasp p = RigidlyPerturbed(g, w.conventions, o.object_pose, r, theta, rng, k % 2 == 0);
+    const EpsilonResult q = ComputeEpsilon(p, WrenchSpace::kF);
+    ASSERT_EQ(q.status, EpsilonStatus::kForceClosure) << "perturbation " << k;
+    ASSERT_LE(w.lower, q.upper) << "perturbation " << k;
+  }
+  // The sampled upper bound comes from grasps of the set (rigid motions, then own perturbations).
+  EXPECT_LE(w.upper, w.nominal.upper);
+  EXPECT_GE(w.upper, w.lower);
+}
+
+TEST(WorstCaseEpsilon, ObjectPoseZeroIsTheContactSetAndIcrKeepsThePoseOnTop) {
+  const Grasp g = TriangleGrasp(0.05, 0.8, 10.0);
+  WorstCaseOptions o;
+  o.icr = true;
+  const WorstCaseResult plain = ComputeWorstCaseEpsilon(g, WrenchSpace::kF, Uniform(3, 0.001, 0.0), o);
+  o.object_pose = {0.0, 0.0};
+  const WorstCaseResult zero = ComputeWorstCaseEpsilon(g, WrenchSpace::kF, Uniform(3, 0.001, 0.0), o);
+  EXPECT_EQ(zero.lower, plain.lower);
+  EXPECT_EQ(*zero.icr_radius, *plain.icr_radius);
+  o.object_pose = {0.002, 0.0};  // a pure translation τ adds τ to every radius: the ICR shrinks by exactly τ
+  const WorstCaseResult moved = ComputeWorstCaseEpsilon(g, WrenchSpace::kF, Uniform(3, 0.001, 0.0), o);
+  EXPECT_NEAR(*moved.icr_radius, *plain.icr_radius - 0.002, 1e-12);
+}
+
+TEST(WorstCaseEpsilon, ObjectPoseBadInputNamesTheField) {
+  const Grasp g = TriangleGrasp(0.05, 0.8, 3.0);
+  const auto message = [&](ObjectPoseUncertainty pose, double theta) {
+    WorstCaseOptions o;
+    o.object_pose = pose;
+    try {
+      ComputeWorstCaseEpsilon(g, WrenchSpace::kF, Uniform(3, 0.0, theta), o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({-1e-3, 0.0}, 0.0).find("uncertainty.object_pose.translation"), std::string::npos);
+  EXPECT_NE(message({0.0, 1.6}, 0.0).find("uncertainty.object_pose.rotation must be in [0, pi/2)"), std::string::npos);
+  EXPECT_NE(message({0.0, 0.8}, 0.8).find("contact 0: uncertainty.normal_angle + object_pose.rotation"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace graspq::quality

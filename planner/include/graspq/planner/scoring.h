@@ -91,6 +91,9 @@ struct ScoringOptions {
   /// Floor [rad] of each contact's normal uncertainty, which is otherwise the spread of the normals of its
   /// link's patch points (the surface's normal variation over the patch); in [0, π/2).
   double uncertainty_normal_angle = 0.0;
+  /// robust_qu: the object's pose error relative to the hand (translation [m], rotation [rad] about the
+  /// grasp's reference point), on top of the contact uncertainty (quality::CombineObjectPoseUncertainty).
+  quality::ObjectPoseUncertainty uncertainty_object_pose;
   /// Also compute the worst case (with 8 sampled extreme grasps and the ICR radius) in ComputeMeasures
   /// (GraspMeasures::q_u_worst). The planner sets it for robust_qu.
   bool report_uncertainty = false;

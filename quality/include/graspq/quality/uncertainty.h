@@ -28,6 +28,26 @@ struct ContactUncertainty {
   void Validate(int index) const;
 };
 
+/// How far the object may be from its nominal pose relative to the hand: its reference point c within
+/// τ of the nominal one and its orientation turned by at most φ about c. Seen from the object (where c
+/// is fixed), every contact then moves by at most τ + 2 sin(φ/2)·‖p_j − c‖ and its frame turns by at most
+/// φ (docs/measures.md, "Object-pose uncertainty").
+struct ObjectPoseUncertainty {
+  double translation = 0.0;  ///< τ ≥ 0 [m].
+  double rotation = 0.0;     ///< φ ∈ [0, π/2) [rad].
+  bool Active() const { return translation > 0.0 || rotation > 0.0; }
+  /// Throws InputError naming "uncertainty.object_pose.translation" / ".rotation" and the value.
+  void Validate() const;
+};
+
+/// The per-contact set that covers the contacts' own uncertainty `uncertainty` and the object-pose
+/// uncertainty `pose` together, about reference point c: r_j + τ + 2 sin(φ/2)·‖p_j − c‖ and θ_j + φ.
+/// Throws InputError naming the contact if some θ_j + φ reaches π/2, or on a size mismatch.
+std::vector<ContactUncertainty> CombineObjectPoseUncertainty(const std::vector<Contact>& contacts,
+                                                             const Eigen::Vector3d& c,
+                                                             const std::vector<ContactUncertainty>& uncertainty,
+                                                             const ObjectPoseUncertainty& pose);
+
 /// Options of ComputeWorstCaseEpsilon.
 struct WorstCaseOptions {
   EpsilonOptions epsilon;     ///< For the nominal grasp and every perturbed grasp.
@@ -35,6 +55,9 @@ struct WorstCaseOptions {
   std::uint64_t seed = 1;     ///< Seed of the sampled perturbations (deterministic given the seed).
   bool icr = false;           ///< Also compute the independent-contact-region radius.
   double icr_threshold = 0.0; ///< The ICR keeps the certified worst-case Q above this [N] (≥ 0).
+  /// Part of the uncertainty set: the object's pose error, on top of every contact's own uncertainty
+  /// (the bound covers CombineObjectPoseUncertainty; the samples move the object rigidly, then each contact).
+  ObjectPoseUncertainty object_pose;
   /// Throws InputError naming the field if an option is out of range.
   void Validate() const;
 };
@@ -66,8 +89,13 @@ struct WorstCaseResult {
   int worst_sample = -1;             ///< The sample that gave `upper` (-1: the nominal grasp).
   /// kNotRobust: the contact points and inward normals of the witness grasp (world, SI).
   std::vector<Contact> witness;
-  std::optional<double> icr_radius;  ///< WorstCaseOptions::icr: the largest uniform r [m] (0: none).
-  std::vector<ContactUncertainty> uncertainty;  ///< The set, one per contact.
+  /// WorstCaseOptions::icr: the largest uniform contact radius r [m] (0: none); an object-pose uncertainty
+  /// stays on top of it.
+  std::optional<double> icr_radius;
+  std::vector<ContactUncertainty> uncertainty;  ///< The contacts' own set, one per contact.
+  /// The set the bound covers: `uncertainty` combined with the object pose (CombineObjectPoseUncertainty).
+  std::vector<ContactUncertainty> combined;
+  ObjectPoseUncertainty object_pose;  ///< WorstCaseOptions::object_pose.
   WrenchConventions conventions;     ///< Of the nominal grasp (held fixed over the set).
 };
 
