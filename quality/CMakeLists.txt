@@ -8,7 +8,11 @@ graspq_add_library(quality
     src/stiffness.cc
     src/internal_forces.cc
     src/socp.cc
-    src/robustness.cc
+    src/robustness_model.cc
+    src/pcr.cc
+    src/pcr_exact.cc
+    src/pcr_bicchi.cc
+    src/pgr_search.cc
     src/convex_hull.cc
     src/grasp.cc
     src/wrench_space.cc
