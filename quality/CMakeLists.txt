@@ -9,6 +9,8 @@ graspq_add_library(quality
     src/internal_forces.cc
     src/socp.cc
     src/robustness.cc
+    src/pgr_method.cc
+    src/pgr_syngrasp.cc
     src/convex_hull.cc
     src/grasp.cc
     src/wrench_space.cc

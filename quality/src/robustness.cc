@@ -16,6 +16,7 @@
 #include "graspq/common/error.h"
 #include "graspq/common/parallel.h"
 #include "graspq/quality/grasp_matrix.h"
+#include "graspq/quality/pgr_syngrasp.h"
 
 namespace graspq::quality {
 namespace {
@@ -1046,6 +1047,7 @@ class PgrSearch {
 
 PgrResult ComputePgr(const RobustnessModel& model, const PgrOptions& options) {
   options.Validate();
+  if (options.method == PgrMethod::kSyngrasp) return ComputeSyngraspPgr(model, options);
   PgrSearch search(model, options);
   return search.Run();
 }

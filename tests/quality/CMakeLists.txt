@@ -43,3 +43,8 @@ graspq_add_test(statics_tests
 graspq_add_test(quality_exact_oracle_tests
   SOURCES epsilon_exact_oracle_test.cc
   LIBS graspq::quality CGAL::CGAL)
+
+# The SynGrasp reproduction of the PGR (pgr_syngrasp.h) against BruteForcePGR's numbers (golden data).
+graspq_add_test(pgr_syngrasp_tests
+  SOURCES pgr_syngrasp_test.cc
+  LIBS graspq::quality nlohmann_json::nlohmann_json)

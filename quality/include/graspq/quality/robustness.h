@@ -19,6 +19,7 @@
 
 #include "graspq/quality/contact.h"
 #include "graspq/quality/internal_forces.h"
+#include "graspq/quality/pgr_method.h"
 #include "graspq/quality/socp.h"
 #include "graspq/quality/stiffness.h"
 #include "graspq/quality/types.h"
@@ -176,6 +177,8 @@ PcrResult ComputeCombinationPcr(const RobustnessModel& model,
 
 /// Options of the PGR search.
 struct PgrOptions {
+  /// Which PGR definition: graspq's (default) or the SynGrasp reproduction (pgr_syngrasp.h).
+  PgrMethod method = PgrMethod::kGraspq;
   PcrOptions pcr;  ///< How each combination's PCR is computed.
   /// Budget: at most this many combinations whose PCR is evaluated (0 = no limit).
   std::int64_t max_evaluations = 0;
