@@ -225,7 +225,7 @@ const std::vector<std::string>& RobustnessFieldNames() {
   static const std::vector<std::string> fields{
       "hand_jacobian",     "synergies", "activated_synergies", "joint_stiffness",
       "contact_stiffness", "min_force", "external_wrench",     "pcr_method",
-      "bicchi_k",          "pgr_budget", "pgr_groups"};
+      "bicchi_k",          "pgr_budget", "pgr_groups",          "pgr_method"};
   return fields;
 }
 

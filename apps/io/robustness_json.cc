@@ -181,6 +181,11 @@ RobustnessInput ParseRobustnessFields(const json& grasp, const std::string& wher
     GRASPQ_THROW_UNLESS(m.is_string(), Field(where, "pcr_method"), ": expected a string");
     in.pcr_method = quality::ParsePcrMethod(m.get<std::string>(), Field(where, "pcr_method"));
   }
+  if (grasp.contains("pgr_method")) {
+    const json& m = grasp["pgr_method"];
+    GRASPQ_THROW_UNLESS(m.is_string(), Field(where, "pgr_method"), ": expected a string");
+    in.pgr_method = quality::ParsePgrMethod(m.get<std::string>(), Field(where, "pgr_method"));
+  }
   if (grasp.contains("bicchi_k")) {
     in.bicchi_k = Number(grasp["bicchi_k"], Field(where, "bicchi_k"));
     GRASPQ_THROW_UNLESS(*in.bicchi_k > 0.0, Field(where, "bicchi_k"), ": must be > 0");
@@ -281,14 +286,18 @@ json PcrToJson(const quality::PcrResult& r, const quality::PcrOptions& o, double
 
 json PgrToJson(const quality::PgrResult& r, const quality::PgrOptions& o, double torque_scale) {
   json j;
+  const bool syngrasp = o.method == quality::PgrMethod::kSyngrasp;
   j["value"] = r.value;
-  j["method"] = quality::PcrMethodName(o.pcr.method);
+  j["method"] = quality::PcrMethodName(syngrasp ? quality::PcrMethod::kBicchiCost : o.pcr.method);
+  j["pgr_method"] = quality::PgrMethodName(o.method);
   j["status"] = quality::PgrStatusName(r.status);
   json combo = json::array();
   for (auto s : r.best_combination) combo.push_back(quality::ContactStateName(s));
   j["best_combination"] = combo;
   j["best_index"] = r.best_index;
-  j["best_pcr"] = PcrToJson(r.best, o.pcr, torque_scale);
+  quality::PcrOptions best_options = o.pcr;
+  if (syngrasp) best_options.method = quality::PcrMethod::kBicchiCost;
+  j["best_pcr"] = PcrToJson(r.best, best_options, torque_scale);
   j["combinations"] = {{"total", r.total},
                        {"evaluated", r.evaluated},
                        {"pruned_rank", r.pruned_rank},
@@ -297,10 +306,22 @@ json PgrToJson(const quality::PgrResult& r, const quality::PgrOptions& o, double
   j["upper_bound"] = std::isinf(r.upper_bound) ? json(nullptr) : json(r.upper_bound);
   j["budget"] = {{"max_evaluations", o.max_evaluations}, {"time_limit_s", o.time_limit_seconds}};
   j["seconds"] = r.seconds;
-  j["conventions"] = {
-      {"states", "sticking: 3-D force; sliding: normal force only (column G_i n_i, stiffness "
-                 "1/(n^T Ks_i^-1 n)); detached: removed"},
-      {"reference_point", "fixed (no re-centring after detachment)"}};
+  if (syngrasp) {
+    j["conventions"] = {
+        {"states", "SynGrasp BruteForcePGR: sticking: 3 world components; sliding: the world-z component "
+                   "(column G_i e_z, stiffness e_z^T Ks_i e_z) read as a force along n_i by the cost; "
+                   "detached: removed"},
+        {"reference_point", "re-made for every combination: centroid of the remaining contacts, normals "
+                            "n_i = unit(c - p_i) (SGmakeObject); the grasp's c and normals are not used"},
+        {"pcr", "1/(V*/n_a), Bicchi's cost over the sticking and sliding contacts (SGVcost_PGR), minimised "
+                "to convergence; G_K^R with K = Ks; every combination evaluated"},
+        {"reference", "SynGrasp 2.2 BruteForcePGR.m / SGVcost_PGR.m (Pozzi, Malvezzi, Prattichizzo, RA-L 2017 code)"}};
+  } else {
+    j["conventions"] = {
+        {"states", "sticking: 3-D force; sliding: normal force only (column G_i n_i, stiffness "
+                   "1/(n^T Ks_i^-1 n)); detached: removed"},
+        {"reference_point", "fixed (no re-centring after detachment)"}};
+  }
   return j;
 }
 
@@ -321,6 +342,10 @@ void AddRobustnessOptions(CLI::App& cmd, RobustnessCliOptions* o) {
   cmd.add_option("--pcr-method", o->pcr_method,
                  "PCR method: exact (eq. 18, default) or bicchi_cost (SynGrasp); overrides pcr_method")
       ->check(CLI::IsMember({"exact", "bicchi_cost"}));
+  cmd.add_option("--pgr-method", o->pgr_method,
+                 "PGR definition: graspq (default) or syngrasp (the SynGrasp toolbox's BruteForcePGR, "
+                 "reproduced with its quirks); overrides pgr_method")
+      ->check(CLI::IsMember({"graspq", "syngrasp"}));
   cmd.add_option("--pgr-max-evaluations", o->pgr_max_evaluations,
                  "PGR budget: at most N combination PCRs (0 = no limit; overrides pgr_budget)")
       ->check(CLI::NonNegativeNumber);
@@ -344,6 +369,8 @@ json AddRobustnessMeasures(const json& doc, const std::string& source,
   quality::PgrOptions pgr;
   if (in.pcr_method) pgr.pcr.method = *in.pcr_method;
   if (!cli.pcr_method.empty()) pgr.pcr.method = quality::ParsePcrMethod(cli.pcr_method, "--pcr-method");
+  if (in.pgr_method) pgr.method = *in.pgr_method;
+  if (!cli.pgr_method.empty()) pgr.method = quality::ParsePgrMethod(cli.pgr_method, "--pgr-method");
   if (in.bicchi_k) pgr.pcr.bicchi_k = *in.bicchi_k;
   if (in.pgr_max_evaluations) pgr.max_evaluations = *in.pgr_max_evaluations;
   if (in.pgr_time_limit_s) pgr.time_limit_seconds = *in.pgr_time_limit_s;

@@ -18,6 +18,8 @@
 ///   "bicchi_k":            k [N] of Bicchi's cost (default 0.001)
 ///   "pgr_budget":          {"max_evaluations": n, "time_limit_s": s}
 ///   "pgr_groups":          nc integer labels: contacts with the same label share one PGR contact state
+///   "pgr_method":          "graspq" (default) | "syngrasp" (the SynGrasp toolbox's BruteForcePGR,
+///                          reproduced with its quirks: quality/pgr_syngrasp.h)
 
 #include <optional>
 #include <string>
@@ -26,6 +28,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "graspq/quality/pgr_method.h"
 #include "graspq/quality/robustness.h"
 
 namespace graspq::app {
@@ -46,6 +49,7 @@ struct RobustnessInput {
   std::optional<std::int64_t> pgr_max_evaluations;
   std::optional<double> pgr_time_limit_s;
   std::vector<int> pgr_groups;  ///< Empty: one PGR state per contact.
+  std::optional<quality::PgrMethod> pgr_method;
 };
 
 /// Parses the robustness fields of `grasp` (a JSON object). `where` names the file in messages
@@ -74,7 +78,8 @@ nlohmann::json RobustnessFieldsToJson(const quality::RobustnessModel& model);
 nlohmann::json PcrToJson(const quality::PcrResult& result, const quality::PcrOptions& options,
                          double torque_scale);
 
-/// {"value", "method", "status", "best_combination": ["sticking", ...], "best_index", "best_pcr": {...},
+/// {"value", "method" (the PCR method of each combination), "pgr_method" ("graspq" | "syngrasp"), "status",
+///  "best_combination": ["sticking", ...], "best_index", "best_pcr": {...},
 ///  "combinations": {"total", "evaluated", "pruned_rank", "pruned_bound", "unexplored"},
 ///  "upper_bound", "seconds"}.
 nlohmann::json PgrToJson(const quality::PgrResult& result, const quality::PgrOptions& options,
@@ -87,13 +92,14 @@ nlohmann::json InternalForcesToJson(const quality::InternalForceBasis& basis);
 /// Command-line overrides of the robustness settings (`graspq score`).
 struct RobustnessCliOptions {
   std::string pcr_method;                 ///< "" (file, else exact) | exact | bicchi_cost.
+  std::string pgr_method;                 ///< "" (file, else graspq) | graspq | syngrasp.
   std::int64_t pgr_max_evaluations = -1;  ///< < 0: the file's pgr_budget, else no limit.
   double pgr_time_limit_s = -1.0;         ///< < 0: the file's pgr_budget, else no limit.
   int threads = 1;                        ///< PGR worker threads.
   bool no_pgr = false;                    ///< Skip the PGR search.
 };
 
-/// Adds --pcr-method, --pgr-max-evaluations, --pgr-time-limit, --pgr-threads and --no-pgr to `cmd`.
+/// Adds --pcr-method, --pgr-method, --pgr-max-evaluations, --pgr-time-limit, --pgr-threads and --no-pgr to `cmd`.
 void AddRobustnessOptions(CLI::App& cmd, RobustnessCliOptions* options);
 
 /// When `doc` gives "hand_jacobian": parses the robustness fields (see the file comment), computes

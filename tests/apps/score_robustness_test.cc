@@ -5,6 +5,7 @@
 #include "scratch_dir.h"
 
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -181,6 +182,58 @@ TEST(ScoreRobustness, CliAddsPcrPgrAndInternalForces) {
             27);
   EXPECT_EQ(pg["status"] == "evaluation_budget", n["unexplored"].get<int>() > 0);
   EXPECT_EQ(pg["budget"]["max_evaluations"], 1);
+}
+
+// `--pgr-method syngrasp` / "pgr_method": the SynGrasp reproduction end to end, on the toolbox's own
+// 5-fingertip grasp (GRASPQ_GOLDEN_DIR/syngrasp/precision5_ftip.json, mm units as in the file) with 4 Santello
+// synergies: the value and best combination of BruteForcePGR (35.5037, [1 1 2 1 3]).
+TEST(ScoreRobustness, PgrMethodSyngraspReproducesTheToolbox) {
+  std::ifstream in(std::string(GRASPQ_GOLDEN_DIR) + "/syngrasp/precision5_ftip.json");
+  ASSERT_TRUE(in.good());
+  const json g = json::parse(in);
+  json doc;
+  doc["length_unit"] = "mm";
+  doc["contacts"] = json::array();
+  for (int i = 0; i < 5; ++i) {
+    doc["contacts"].push_back({{"position", g["contact_points"][i]},
+                               {"normal", g["contact_normals"][i]},
+                               {"friction", 0.8},
+                               {"max_force", 30.0}});
+  }
+  doc["hand_jacobian"] = g["J"];
+  doc["synergies"] = g["S_full"];
+  doc["activated_synergies"] = 4;
+  doc["joint_stiffness"] = 1.0;    // N·mm/rad
+  doc["contact_stiffness"] = 1.0;  // N/mm
+  doc["min_force"] = 1.0;
+  const std::string path = WriteDoc(doc, "precision5_syngrasp.json");
+  const CliResult r = RunCli("score --pgr-method syngrasp '" + path + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json pgr = json::parse(r.out)["measures"]["PGR"];
+  const double expect = g["PGR_bruteforce"]["PGR"][3].get<double>();
+  EXPECT_EQ(pgr["pgr_method"], "syngrasp");
+  EXPECT_EQ(pgr["method"], "bicchi_cost");
+  EXPECT_EQ(pgr["status"], "optimal");
+  EXPECT_NEAR(pgr["value"].get<double>(), expect, 2e-3 * expect);
+  EXPECT_GE(pgr["value"].get<double>(), expect);
+  EXPECT_EQ(pgr["best_combination"],
+            json({"sticking", "sticking", "sliding", "sticking", "detached"}));
+  EXPECT_EQ(pgr["combinations"]["total"], 243);
+  // The same from the file's field; the default stays graspq's definition.
+  doc["pgr_method"] = "syngrasp";
+  const CliResult f = RunCli("score '" + WriteDoc(doc, "precision5_syngrasp_field.json") + "'");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(json::parse(f.out)["measures"]["PGR"]["value"], pgr["value"]);
+  doc.erase("pgr_method");
+  const CliResult dd = RunCli("score '" + WriteDoc(doc, "precision5_default.json") + "'");
+  ASSERT_EQ(dd.exit_code, 0) << dd.err;
+  EXPECT_EQ(json::parse(dd.out)["measures"]["PGR"]["pgr_method"], "graspq");
+  // A bad name in the file is an input error naming the field.
+  doc["pgr_method"] = "toolbox";
+  const CliResult b = RunCli("score '" + WriteDoc(doc, "precision5_bad.json") + "'");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("pgr_method: unknown PGR method 'toolbox'"), std::string::npos) << b.err;
+  EXPECT_TRUE(b.out.empty());
 }
 
 TEST(ScoreRobustness, CliRejectsBadRobustnessInput) {
