@@ -31,6 +31,8 @@ struct StudyArgs {
   std::string synergies_key;
   std::string synergy_basis = "pca";
   std::string pcr_method = "bicchi_cost";
+  std::string reference = "graspq";  // graspq | syngrasp (the authors' set-up first, then graspq's)
+  bool statics = false;              // Q_F with statics force limits in Figs. 6, 7
   std::vector<double> friction_grid;
   std::vector<double> max_force_grid;
   double friction = 0.8;
@@ -114,10 +116,25 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
     };
   }
 
-  const experiments::PaperStudyResult result =
-      experiments::RunPaperStudy(hand, experiments::PaperReferencePosture(), S, source, o);
-  const std::vector<experiments::Observation> obs = experiments::CheckPaperObservations(result);
-  nlohmann::json summary = nlohmann::json::parse(experiments::PaperStudyJson(result, obs));
+  // The set-ups, the paper's own first: with --reference syngrasp the authors' script's set-up
+  // (Santello's synergies as SynGrasp ships them), then graspq's with the options given.
+  const bool compare = a.reference == "syngrasp";
+  o.statics_force_limits = a.statics || compare;
+  std::vector<experiments::PaperStudyResult> results;
+  if (compare) {
+    const std::string santello = experiments::FindDataFile("synergies/santello_syngrasp.txt");
+    const Eigen::MatrixXd S_paper = experiments::LoadStudySynergyMatrix(santello, hand.nq());
+    results.push_back(experiments::RunPaperStudy(hand, experiments::PaperReferencePosture(), S_paper,
+                                                 "Santello (SynGrasp utils/S_matrix.mat): " + santello,
+                                                 experiments::SyngraspReferenceOptions(o)));
+  }
+  results.push_back(experiments::RunPaperStudy(hand, experiments::PaperReferencePosture(), S, source, o));
+  std::vector<experiments::StudySetupRun> runs;
+  for (const auto& r : results) runs.push_back({&r, experiments::CheckPaperObservations(r)});
+  const experiments::PaperStudyResult& result = results.front();
+  const std::vector<experiments::Observation>& obs = runs.front().observations;
+  nlohmann::json summary = nlohmann::json::parse(compare ? experiments::PaperStudyComparisonJson(runs)
+                                                         : experiments::PaperStudyJson(result, obs));
   summary["hand"] = hand_path;
 
   std::error_code ec;
@@ -125,10 +142,14 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
   GRASPQ_THROW_UNLESS(!ec && std::filesystem::is_directory(a.out_dir), "--out '", a.out_dir,
                       "': cannot create the directory (", ec.message(), ")");
   const std::filesystem::path dir(a.out_dir);
-  WriteFileAtomically((dir / "fig4.csv").string(), experiments::Fig4Csv(result));
-  WriteFileAtomically((dir / "fig5.csv").string(), experiments::Fig5Csv(result));
-  WriteFileAtomically((dir / "fig6.csv").string(), experiments::Fig6Csv(result));
-  WriteFileAtomically((dir / "fig7.csv").string(), experiments::Fig7Csv(result));
+  std::string csv[4];
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    csv[0] += experiments::Fig4Csv(results[k], k == 0);
+    csv[1] += experiments::Fig5Csv(results[k], k == 0);
+    csv[2] += experiments::Fig6Csv(results[k], k == 0);
+    csv[3] += experiments::Fig7Csv(results[k], k == 0);
+  }
+  for (int f = 0; f < 4; ++f) WriteFileAtomically((dir / ("fig" + std::to_string(f + 4) + ".csv")).string(), csv[f]);
 
   nlohmann::json plots = {{"made", false}};
   if (!a.no_plots) {
@@ -140,7 +161,7 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
     const std::string unit = o.pcr.method == quality::PcrMethod::kBicchiCost ? "N^2" : "N";
     const experiments::PlotRun run = experiments::RunGnuplot(
         script,
-        {{"dir", dir.string()}, {"mu_grid", Join(o.friction_grid)}, {"fmax_grid", Join(o.max_force_grid)},
+        {{"dir", dir.string()}, {"setup", result.options.setup}, {"mu_grid", Join(o.friction_grid)}, {"fmax_grid", Join(o.max_force_grid)},
          {"pgr_unit", unit}, {"nz7", std::to_string(o.fig7_synergies)}, {"mu0", Join({o.friction})},
          {"fmax0", Join({o.max_force})}},
         (dir / "plot.log").string(), expected);
@@ -148,22 +169,26 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
   }
   // Failures stay local: one reproducer grasp file per failed computation (`graspq score` reads it).
   nlohmann::json failures = nlohmann::json::array();
-  for (std::size_t k = 0; k < result.failures.size(); ++k) {
-    const experiments::StudyFailure& f = result.failures[k];
+  std::size_t k = 0;
+  for (const auto& run : results) {
+   for (const experiments::StudyFailure& f : run.failures) {
     nlohmann::json doc = GraspToJson(f.grasp);
     if (f.robustness) {
       doc.update(RobustnessFieldsToJson(*f.robustness));
-      doc["pcr_method"] = quality::PcrMethodName(o.pcr.method);
-      doc["bicchi_k"] = o.pcr.bicchi_k;
+      doc["pcr_method"] = quality::PcrMethodName(run.options.pcr.method);
+      doc["pgr_method"] = quality::PgrMethodName(run.options.pgr_method);
+      doc["bicchi_k"] = run.options.pcr.bicchi_k;
     }
     const std::string path =
-        WriteReproducerFile(doc, (dir / "failures").string(), "job_" + std::to_string(k) + ".grasp.json");
-    nlohmann::json item = {{"job", f.job}, {"status", "numerical_failure"}, {"error", f.message}};
+        WriteReproducerFile(doc, (dir / "failures").string(), "job_" + std::to_string(k++) + ".grasp.json");
+    nlohmann::json item = {{"job", f.job}, {"setup", run.options.setup}, {"status", "numerical_failure"},
+                           {"error", f.message}};
     if (!path.empty()) {
       item["reproducer"] = path;
       item["reproduce"] = "graspq score " + path;
     }
     failures.push_back(item);
+   }
   }
   summary["failures"] = failures;
   summary["result"] = CompletionName(!failures.empty());
@@ -179,13 +204,19 @@ int RunStudy(const StudyArgs& a, const CommandContext& ctx) {
     std::ostringstream t;
     t << "Paper study (" << quality::PcrMethodName(o.pcr.method) << " PCR, synergies: " << source << ")\n";
     t << "Output: " << dir.string() << "\n\n";
-    t << std::left << std::setw(36) << "observation" << std::setw(8) << "figures" << "holds\n";
-    for (const auto& ob : obs) {
-      t << std::left << std::setw(36) << ob.id << std::setw(8) << ob.figures << (ob.holds ? "yes" : "NO") << "\n";
+    t << std::left << std::setw(36) << "observation" << std::setw(8) << "figures";
+    for (const auto& run : runs) t << std::setw(10) << run.result->options.setup;
+    t << "\n";
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      t << std::left << std::setw(36) << obs[i].id << std::setw(8) << obs[i].figures;
+      for (const auto& run : runs) t << std::setw(10) << (run.observations[i].holds ? "holds" : "FAILS");
+      t << "\n";
     }
-    t << "\nFig. 4 (5-contact precision grasp): nz, PCR, PGR\n";
-    for (const auto& r : result.fig4) t << "  " << r.nz << "  " << r.pcr.value << "  " << r.pgr.value << "\n";
-    t << "time: " << result.seconds << " s\n";
+    for (const auto& run : runs) {
+      t << "\nFig. 4 (" << run.result->options.setup << ", 5-contact precision grasp): nz, PCR, PGR\n";
+      for (const auto& r : run.result->fig4) t << "  " << r.nz << "  " << r.pcr.value << "  " << r.pgr.value << "\n";
+      t << "time: " << run.result->seconds << " s\n";
+    }
     for (const auto& f : failures) {
       t << "FAILED " << f["job"].get<std::string>() << ": " << f["error"].get<std::string>()
         << (f.contains("reproduce") ? "  (reproduce: " + f["reproduce"].get<std::string>() + ")" : "") << "\n";
@@ -218,6 +249,13 @@ void RegisterStudyCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--synergies-key", a->synergies_key, "Field of the matrix in a JSON/YAML --synergies file");
   cmd->add_option("--synergy-basis", a->synergy_basis, "Named synergy basis of the hand (default pca)");
   cmd->add_option("--pcr-method", a->pcr_method, "PCR of each combination: bicchi_cost (paper, default) or exact");
+  cmd->add_option("--reference", a->reference,
+                  "graspq (default): graspq's set-up and definitions; syngrasp: first the paper's set-up as its "
+                  "authors' SynGrasp script ran it (alpha = 0.5 contacts, Santello synergies, BruteForcePGR), then "
+                  "graspq's, side by side in summary.json and the CSV files (column setup)")
+      ->check(CLI::IsMember({"graspq", "syngrasp"}));
+  cmd->add_flag("--statics", a->statics,
+                "Also Q_F with force_limits = statics in Figs. 6, 7 (always on with --reference syngrasp)");
   cmd->add_option("--mu", a->friction, "Friction coefficient of Figs. 4, 5 and the f_max sweeps (default 0.8)");
   cmd->add_option("--fmax", a->max_force, "Force bound f_max [N] of Figs. 4, 5 and the mu sweeps (default 30)");
   cmd->add_option("--fmin", a->min_force, "Minimum normal force f_min [N] (default 1)");

@@ -17,7 +17,10 @@
 #include "graspq/common/error.h"
 #include "graspq/experiments/csv.h"
 #include "graspq/kinematics/synergy.h"
+#include "graspq/kinematics/hand_model.h"
+#include "graspq/planner/hand_statics.h"
 #include "graspq/planner/parallel.h"
+#include "graspq/quality/pgr_syngrasp.h"
 #include "graspq/quality/stiffness.h"
 
 namespace graspq::experiments {
@@ -46,9 +49,9 @@ void CheckGrid(const std::vector<double>& grid, const char* field, double min_ex
 }
 
 /// What one job computes.
-enum class JobKind { kPcr, kPgr, kQf, kQu };
+enum class JobKind { kPcr, kPgr, kQf, kQu, kQfStatics };
 const char* JobKindName(JobKind kind) {
-  static const char* const kNames[] = {"PCR", "PGR", "Q_F", "Q_U"};
+  static const char* const kNames[] = {"PCR", "PGR", "Q_F", "Q_U", "Q_F(statics)"};
   return kNames[static_cast<int>(kind)];
 }
 
@@ -133,7 +136,8 @@ quality::PcrOptions DefaultStudyPcrOptions() {
   return p;
 }
 
-std::vector<StudyGraspSpec> PaperGrasps(const std::vector<std::string>& fingers, int distal_link) {
+std::vector<StudyGraspSpec> PaperGrasps(const std::vector<std::string>& fingers, int distal_link,
+                                        double precision_alpha) {
   GRASPQ_THROW_UNLESS(fingers.size() == 5, "study: expected 5 finger names (thumb, index, middle, ring, little), got ",
                       fingers.size());
   GRASPQ_THROW_UNLESS(distal_link >= 2, "study: distal link number ", distal_link, " must be ≥ 2");
@@ -141,7 +145,9 @@ std::vector<StudyGraspSpec> PaperGrasps(const std::vector<std::string>& fingers,
   for (int n = 2; n <= 5; ++n) {
     StudyGraspSpec g;
     g.name = "precision" + std::to_string(n);
-    for (int f = 0; f < n; ++f) g.contacts.push_back({fingers[static_cast<size_t>(f)], distal_link, 1.0});
+    for (int f = 0; f < n; ++f) {
+      g.contacts.push_back({fingers[static_cast<size_t>(f)], distal_link, precision_alpha});
+    }
     grasps.push_back(g);
   }
   StudyGraspSpec power;
@@ -172,8 +178,31 @@ void PaperStudyOptions::Validate() const {
   GRASPQ_THROW_UNLESS(fingers.size() == 5, "study options: fingers must list 5 names, got ", fingers.size());
   GRASPQ_THROW_UNLESS(power_contacts.empty() || power_contacts.size() == 6, "study options: power_contacts has ",
                       power_contacts.size(), " contacts, expected 6 (or none for the default)");
+  GRASPQ_THROW_UNLESS(std::isfinite(precision_alpha) && precision_alpha > 0 && precision_alpha <= 1,
+                      "study options: precision_alpha = ", precision_alpha, " must be in (0, 1]");
+  GRASPQ_THROW_UNLESS(!setup.empty(), "study options: setup name is empty");
   pcr.Validate();
   cone.Validate();
+}
+
+PaperStudyOptions SyngraspReferenceOptions(const PaperStudyOptions& base) {
+  PaperStudyOptions o = base;
+  o.setup = "syngrasp";
+  o.friction = 0.8;
+  o.min_force = 1.0;
+  o.max_force = 30.0;
+  o.contact_stiffness = 1000.0;  // ks = 1 N/mm
+  o.joint_stiffness = 1e-3;      // SGparadigmatic's Kq = I N·mm/rad
+  o.pcr = DefaultStudyPcrOptions();
+  o.pcr.bicchi_k = 0.001;
+  o.pgr_method = quality::PgrMethod::kSyngrasp;
+  o.precision_alpha = 0.5;  // a = 0.5*ones(1,15): a(11..15) on link 4
+  const std::vector<std::string>& f = o.fingers;
+  o.power_contacts.clear();
+  for (int link : {o.distal_link - 1, o.distal_link}) {  // case '6': a(6..8) on link 3, a(11..13) on link 4
+    for (int k = 0; k < 3; ++k) o.power_contacts.push_back({f[static_cast<size_t>(k)], link, 0.5});
+  }
+  return o;
 }
 
 PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::VectorXd& posture,
@@ -193,7 +222,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
   result.options = options;
   result.synergy_source = synergy_source;
   result.synergy_columns = static_cast<int>(synergies.cols());
-  result.grasps = PaperGrasps(options.fingers, options.distal_link);
+  result.grasps = PaperGrasps(options.fingers, options.distal_link, options.precision_alpha);
   if (!options.power_contacts.empty()) result.grasps.back().contacts = options.power_contacts;
   for (const auto& spec : result.grasps) {
     result.grasp_geometry.push_back(BuildVirtualObjectGrasp(hand, posture, spec.contacts));
@@ -240,6 +269,27 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
     }
     need(JobKind::kPgr, kPower, mu, f, options.fig7_synergies);
     need(JobKind::kQu, kPower, mu, f, -1);
+    if (options.statics_force_limits) {
+      for (int g : {kP2, kP3, kP4, kP5, kPower}) need(JobKind::kQfStatics, g, mu, f, -1);
+    }
+  }
+  // The hand's statics of each grasp at q_m (force_limits = statics): URDF joint torque limits (a
+  // non-positive effort counts as none), the hand's actuators, no contact caps.
+  std::vector<quality::HandStatics> statics;
+  if (options.statics_force_limits) {
+    Eigen::VectorXd limits = kinematics::EffortLimits(hand);
+    for (int k = 0; k < limits.size(); ++k) {
+      if (!(limits[k] > 0)) limits[k] = std::numeric_limits<double>::infinity();
+    }
+    for (const VirtualObjectGrasp& geo : result.grasp_geometry) {
+      std::vector<Eigen::MatrixXd> jacobians;
+      for (size_t i = 0; i < geo.contacts.size(); ++i) {
+        jacobians.push_back(geo.hand_jacobian.middleRows(3 * static_cast<Eigen::Index>(i), 3));
+      }
+      const Eigen::VectorXd caps =
+          Eigen::VectorXd::Constant(static_cast<Eigen::Index>(geo.contacts.size()), std::numeric_limits<double>::infinity());
+      statics.push_back(planner::BuildHandStatics(hand, jacobians, limits, caps).statics);
+    }
   }
 
   std::vector<JobOutput> outputs(jobs.size());
@@ -275,6 +325,10 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
     g.force_bound = options.force_bound;
     g.cone = options.cone;
     if (kind == JobKind::kQu) g.actuation = result.actuation_fig7;
+    if (kind == JobKind::kQfStatics) {
+      g.force_limits = quality::ForceLimitModel::kStatics;
+      g.statics = statics[static_cast<size_t>(grasp)];
+    }
     std::ostringstream job;
     job << JobKindName(kind) << " " << result.grasps[static_cast<size_t>(grasp)].name
         << " mu=" << mu << " fmax=" << fmax << " nz=" << nz;
@@ -296,8 +350,13 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
         model.min_force = options.min_force;
         robustness = model;
         if (options.before_job) options.before_job(job.str(), g);
+        const bool syngrasp = options.pgr_method == quality::PgrMethod::kSyngrasp;
         if (kind == JobKind::kPcr) {
-          const quality::PcrResult r = quality::ComputePcr(model, options.pcr);
+          const quality::PcrResult r =
+              syngrasp ? quality::ComputeSyngraspCombinationPcr(
+                             model, std::vector<quality::ContactState>(contacts.size(), quality::ContactState::kSticking),
+                             options.pcr)
+                       : quality::ComputePcr(model, options.pcr);
           out.robustness.value = r.value;
           out.robustness.status = quality::PcrStatusName(r.status);
           out.robustness.combination = CombinationLetters(r.states);
@@ -305,6 +364,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
         } else {
           quality::PgrOptions po;
           po.pcr = options.pcr;
+          po.method = options.pgr_method;
           const quality::PgrResult r = quality::ComputePgr(model, po);
           out.robustness.value = r.value;
           out.robustness.status = quality::PgrStatusName(r.status);
@@ -315,7 +375,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
       } else {
         if (options.before_job) options.before_job(job.str(), g);
         const quality::EpsilonResult r = quality::ComputeEpsilon(
-            g, kind == JobKind::kQu ? quality::WrenchSpace::kU : quality::WrenchSpace::kF);
+            g, kind == JobKind::kQu ? quality::WrenchSpace::kU : quality::WrenchSpace::kF);  // kQfStatics: F
         out.epsilon.value = r.value;
         out.epsilon.status = quality::ToString(r.status);
         out.epsilon.seconds = SecondsSince(t);
@@ -334,6 +394,13 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
 
   auto get = [&](JobKind kind, int grasp, double mu, double fmax, int nz) -> const JobOutput& {
     return outputs[index.at(JobKey{static_cast<int>(kind), grasp, mu, fmax, nz})];
+  };
+  auto statics_value = [&](int grasp, double mu, double fmax) {
+    EpsilonValue v;
+    v.value = std::numeric_limits<double>::quiet_NaN();
+    v.status = "not_computed";
+    if (options.statics_force_limits) v = get(JobKind::kQfStatics, grasp, mu, fmax, -1).epsilon;
+    return v;
   };
   for (int nz = 1; nz <= nz_max; ++nz) {
     result.fig4.push_back({nz, get(JobKind::kPcr, kP5, mu0, f0, nz).robustness,
@@ -358,6 +425,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
       row.grasp = result.grasps[static_cast<size_t>(g)].name;
       row.pgr = get(JobKind::kPgr, g, mu, f, -1).robustness;
       row.q_f = get(JobKind::kQf, g, mu, f, -1).epsilon;
+      row.q_f_statics = statics_value(g, mu, f);
       result.fig6.push_back(row);
     }
     Fig7Row row;
@@ -368,6 +436,7 @@ PaperStudyResult RunPaperStudy(const kinematics::HandModel& hand, const Eigen::V
     row.pgr_synergies = get(JobKind::kPgr, kPower, mu, f, options.fig7_synergies).robustness;
     row.q_f = get(JobKind::kQf, kPower, mu, f, -1).epsilon;
     row.q_u = get(JobKind::kQu, kPower, mu, f, -1).epsilon;
+    row.q_f_statics = statics_value(kPower, mu, f);
     result.fig7.push_back(row);
   }
   result.seconds = SecondsSince(t0);
@@ -747,42 +816,51 @@ std::vector<Observation> CheckPaperObservations(const PaperStudyResult& r) {
 // ---------------------------------------------------------------------------------------------------
 // Output
 
-std::string Fig4Csv(const PaperStudyResult& r) {
-  std::string s = CsvLine({"nz", "pcr", "pcr_status", "pgr", "pgr_status", "pgr_best_combination", "pgr_evaluated"});
+std::string Fig4Csv(const PaperStudyResult& r, bool header) {
+  std::string s = header ? CsvLine({"setup", "nz", "pcr", "pcr_status", "pgr", "pgr_status", "pgr_best_combination",
+                                    "pgr_evaluated"})
+                         : "";
   for (const auto& row : r.fig4) {
-    s += CsvLine({std::to_string(row.nz), CsvNumber(row.pcr.value), row.pcr.status, CsvNumber(row.pgr.value),
-                  row.pgr.status, row.pgr.combination, std::to_string(row.pgr.evaluated)});
+    s += CsvLine({r.options.setup, std::to_string(row.nz), CsvNumber(row.pcr.value), row.pcr.status,
+                  CsvNumber(row.pgr.value), row.pgr.status, row.pgr.combination, std::to_string(row.pgr.evaluated)});
   }
   return s;
 }
 
-std::string Fig5Csv(const PaperStudyResult& r) {
-  std::string s = CsvLine({"grasp", "contacts", "nz", "pgr", "pgr_status", "pgr_best_combination", "pgr_evaluated"});
+std::string Fig5Csv(const PaperStudyResult& r, bool header) {
+  std::string s = header ? CsvLine({"setup", "grasp", "contacts", "nz", "pgr", "pgr_status", "pgr_best_combination",
+                                    "pgr_evaluated"})
+                         : "";
   for (const auto& row : r.fig5) {
-    s += CsvLine({row.grasp, std::to_string(row.contacts), std::to_string(row.nz), CsvNumber(row.pgr.value),
-                  row.pgr.status, row.pgr.combination, std::to_string(row.pgr.evaluated)});
+    s += CsvLine({r.options.setup, row.grasp, std::to_string(row.contacts), std::to_string(row.nz),
+                  CsvNumber(row.pgr.value), row.pgr.status, row.pgr.combination, std::to_string(row.pgr.evaluated)});
   }
   return s;
 }
 
-std::string Fig6Csv(const PaperStudyResult& r) {
-  std::string s = CsvLine({"sweep", "friction", "max_force", "contacts", "grasp", "pgr", "pgr_status",
-                           "pgr_best_combination", "q_f", "q_f_status"});
+std::string Fig6Csv(const PaperStudyResult& r, bool header) {
+  std::string s = header ? CsvLine({"setup", "sweep", "friction", "max_force", "contacts", "grasp", "pgr", "pgr_status",
+                                    "pgr_best_combination", "q_f", "q_f_status", "q_f_statics", "q_f_statics_status"})
+                         : "";
   for (const auto& row : r.fig6) {
-    s += CsvLine({row.sweep, CsvNumber(row.friction), CsvNumber(row.max_force), std::to_string(row.contacts),
-                  row.grasp, CsvNumber(row.pgr.value), row.pgr.status, row.pgr.combination, CsvNumber(row.q_f.value),
-                  row.q_f.status});
+    s += CsvLine({r.options.setup, row.sweep, CsvNumber(row.friction), CsvNumber(row.max_force),
+                  std::to_string(row.contacts), row.grasp, CsvNumber(row.pgr.value), row.pgr.status,
+                  row.pgr.combination, CsvNumber(row.q_f.value), row.q_f.status, CsvNumber(row.q_f_statics.value),
+                  row.q_f_statics.status});
   }
   return s;
 }
 
-std::string Fig7Csv(const PaperStudyResult& r) {
-  std::string s = CsvLine({"sweep", "friction", "max_force", "pgr_full", "pgr_full_status", "pgr_synergies",
-                           "pgr_synergies_status", "q_f", "q_f_status", "q_u", "q_u_status"});
+std::string Fig7Csv(const PaperStudyResult& r, bool header) {
+  std::string s = header ? CsvLine({"setup", "sweep", "friction", "max_force", "pgr_full", "pgr_full_status",
+                                    "pgr_synergies", "pgr_synergies_status", "q_f", "q_f_status", "q_u", "q_u_status",
+                                    "q_f_statics", "q_f_statics_status"})
+                         : "";
   for (const auto& row : r.fig7) {
-    s += CsvLine({row.sweep, CsvNumber(row.friction), CsvNumber(row.max_force), CsvNumber(row.pgr_full.value),
-                  row.pgr_full.status, CsvNumber(row.pgr_synergies.value), row.pgr_synergies.status,
-                  CsvNumber(row.q_f.value), row.q_f.status, CsvNumber(row.q_u.value), row.q_u.status});
+    s += CsvLine({r.options.setup, row.sweep, CsvNumber(row.friction), CsvNumber(row.max_force),
+                  CsvNumber(row.pgr_full.value), row.pgr_full.status, CsvNumber(row.pgr_synergies.value),
+                  row.pgr_synergies.status, CsvNumber(row.q_f.value), row.q_f.status, CsvNumber(row.q_u.value),
+                  row.q_u.status, CsvNumber(row.q_f_statics.value), row.q_f_statics.status});
   }
   return s;
 }
@@ -804,7 +882,8 @@ std::string PaperStudyJson(const PaperStudyResult& r, const std::vector<Observat
   const PaperStudyOptions& o = r.options;
   nlohmann::json j;
   j["format"] = "graspq.study.paper";
-  j["version"] = 1;
+  j["version"] = 2;
+  j["setup"] = o.setup;
   bool all = true;
   for (const auto& ob : observations) all = all && ob.holds;
   j["all_observations_hold"] = all;
@@ -828,7 +907,18 @@ std::string PaperStudyJson(const PaperStudyResult& r, const std::vector<Observat
   conv["pcr_method"] = quality::PcrMethodName(o.pcr.method);
   conv["bicchi_k"] = o.pcr.bicchi_k;
   conv["external_wrench"] = std::vector<double>(6, 0.0);
-  conv["pgr_reference_point"] = "contact centroid of the full grasp, kept for every contact-state combination";
+  conv["setup"] = o.setup;
+  conv["pgr_method"] = quality::PgrMethodName(o.pgr_method);
+  conv["precision_alpha"] = o.precision_alpha;
+  conv["pgr_reference_point"] =
+      o.pgr_method == quality::PgrMethod::kSyngrasp
+          ? "SynGrasp BruteForcePGR: virtual object re-made for every combination (centroid of the remaining "
+            "contacts, normals towards it); a sliding contact keeps the world-z column, read as a normal force"
+          : "contact centroid of the full grasp, kept for every contact-state combination";
+  conv["q_f_statics"] = o.statics_force_limits
+                            ? "Q_F with force_limits = statics: the hand's URDF joint torque limits and actuators at "
+                              "q_m, no contact caps (f_max not used)"
+                            : "not computed";
   conv["force_bound"] = quality::ToString(o.force_bound);
   conv["cone"] = {{"model", quality::ToString(o.cone.model)}, {"edges", o.cone.edges}};
   conv["torque_radius"] = "max_i |p_i - c| of each grasp (moments divided by it in Q_F, Q_U and G)";
@@ -870,7 +960,8 @@ std::string PaperStudyJson(const PaperStudyResult& r, const std::vector<Observat
                   {"contacts", row.contacts},
                   {"grasp", row.grasp},
                   {"pgr", RobustnessJson(row.pgr)},
-                  {"q_f", EpsilonJson(row.q_f)}});
+                  {"q_f", EpsilonJson(row.q_f)},
+                  {"q_f_statics", EpsilonJson(row.q_f_statics)}});
   }
   for (const auto& row : r.fig7) {
     f7.push_back({{"sweep", row.sweep},
@@ -879,10 +970,82 @@ std::string PaperStudyJson(const PaperStudyResult& r, const std::vector<Observat
                   {"pgr_full", RobustnessJson(row.pgr_full)},
                   {"pgr_synergies", RobustnessJson(row.pgr_synergies)},
                   {"q_f", EpsilonJson(row.q_f)},
-                  {"q_u", EpsilonJson(row.q_u)}});
+                  {"q_u", EpsilonJson(row.q_u)},
+                  {"q_f_statics", EpsilonJson(row.q_f_statics)}});
   }
   j["figures"] = {{"fig4", f4}, {"fig5", f5}, {"fig6", f6}, {"fig7", f7}};
   j["seconds"] = r.seconds;
+  return j.dump(2);
+}
+
+std::string PaperStudyComparisonJson(const std::vector<StudySetupRun>& runs) {
+  GRASPQ_THROW_UNLESS(!runs.empty(), "study: no set-up to compare");
+  std::vector<nlohmann::json> docs;
+  std::vector<std::string> names;
+  for (const StudySetupRun& run : runs) {
+    docs.push_back(nlohmann::json::parse(PaperStudyJson(*run.result, run.observations)));
+    names.push_back(run.result->options.setup);
+  }
+  nlohmann::json j;
+  j["format"] = "graspq.study.paper.comparison";
+  j["version"] = 1;
+  j["setups"] = names;
+  nlohmann::json all = nlohmann::json::object();
+  for (size_t s = 0; s < docs.size(); ++s) all[names[s]] = docs[s]["all_observations_hold"];
+  j["all_observations_hold"] = all;
+  // Observations side by side, in the order of the first set-up.
+  nlohmann::json obs = nlohmann::json::array();
+  for (const auto& o : docs[0]["observations"]) {
+    nlohmann::json row = {{"id", o["id"]}, {"figures", o["figures"]}, {"statement", o["statement"]}};
+    for (size_t s = 0; s < docs.size(); ++s) {
+      for (const auto& other : docs[s]["observations"]) {
+        if (other["id"] == o["id"]) row[names[s]] = {{"holds", other["holds"]}, {"numbers", other["numbers"]}};
+      }
+    }
+    obs.push_back(row);
+  }
+  j["observations"] = obs;
+  // Figures side by side: rows paired by their keys (the set-ups share the grids).
+  const std::vector<std::pair<std::string, std::vector<std::string>>> keys = {
+      {"fig4", {"nz"}},
+      {"fig5", {"grasp", "contacts", "nz"}},
+      {"fig6", {"sweep", "friction", "max_force", "contacts", "grasp"}},
+      {"fig7", {"sweep", "friction", "max_force"}}};
+  nlohmann::json figures = nlohmann::json::object();
+  for (const auto& [fig, key] : keys) {
+    nlohmann::json rows = nlohmann::json::array();
+    const auto& first = docs[0]["figures"][fig];
+    for (size_t r = 0; r < first.size(); ++r) {
+      nlohmann::json row;
+      for (const auto& k : key) row[k] = first[r][k];
+      for (size_t s = 0; s < docs.size(); ++s) {
+        const auto& other = docs[s]["figures"][fig];
+        bool found = false;
+        for (const auto& cand : other) {
+          bool same = true;
+          for (const auto& k : key) same = same && cand[k] == row[k];
+          if (!same) continue;
+          nlohmann::json values = cand;
+          for (const auto& k : key) values.erase(k);
+          row[names[s]] = values;
+          found = true;
+          break;
+        }
+        if (!found) row[names[s]] = nullptr;
+      }
+      rows.push_back(row);
+    }
+    figures[fig] = rows;
+  }
+  j["figures"] = figures;
+  nlohmann::json per = nlohmann::json::object();
+  for (size_t s = 0; s < docs.size(); ++s) {
+    nlohmann::json d = docs[s];
+    d.erase("figures");
+    d.erase("observations");
+    per[names[s]] = d;  // conventions, grasps, actuation, timing
+  }
+  j["per_setup"] = per;
   return j.dump(2);
 }
 

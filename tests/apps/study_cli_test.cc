@@ -109,6 +109,40 @@ TEST(StudyCli, AFailedComputationIsExitThreeWithAScoreableReproducer) {
   EXPECT_EQ(json::parse(ok.out)["result"], "completed");
 }
 
+// --reference syngrasp: the authors' set-up first, then graspq's, side by side; CSVs with a setup column and
+// the statics column of Figs. 6 and 7.
+TEST(StudyCli, ReferenceSyngraspShowsBothSetUpsSideBySide) {
+  const std::string dir = test_support::ScratchDir() + "study_ref_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const CliResult r = RunCli("study paper --reference syngrasp --out " + Quote(dir) +
+                             " --mu-grid 0.8 --fmax-grid 30 --max-synergies 2 --fig7-synergies 1 --no-plots --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["format"], "graspq.study.paper.comparison");
+  EXPECT_EQ(doc["setups"], json({"syngrasp", "graspq"}));
+  EXPECT_EQ(doc["observations"].size(), 13u);
+  for (const auto& o : doc["observations"]) {
+    EXPECT_TRUE(o["syngrasp"].contains("holds") && o["graspq"].contains("holds")) << o["id"];
+  }
+  EXPECT_EQ(doc["per_setup"]["syngrasp"]["conventions"]["precision_alpha"], 0.5);
+  EXPECT_NE(doc["per_setup"]["syngrasp"]["conventions"]["synergies"]["source"].get<std::string>().find("Santello"),
+            std::string::npos);
+  EXPECT_EQ(Lines(dir + "/fig4.csv"), 1u + 2u * 2u);       // 2 set-ups x nz = 1, 2
+  EXPECT_EQ(Lines(dir + "/fig6.csv"), 1u + 2u * 2u * 5u);  // 2 set-ups x (1 mu + 1 f_max) x 5 grasps
+  std::ifstream fig6(dir + "/fig6.csv");
+  std::string header, first;
+  std::getline(fig6, header);
+  std::getline(fig6, first);
+  EXPECT_EQ(header.rfind("setup,sweep,", 0), 0u) << header;
+  EXPECT_NE(header.find("q_f_statics"), std::string::npos) << header;
+  EXPECT_EQ(first.rfind("syngrasp,", 0), 0u) << first;  // the paper's set-up first
+  const json& f7 = doc["figures"]["fig7"][0];
+  EXPECT_EQ(f7["syngrasp"]["q_f_statics"]["status"], "force_closure") << f7.dump();
+  EXPECT_EQ(f7["graspq"]["q_f_statics"]["status"], "force_closure") << f7.dump();
+  const CliResult bad = RunCli("study paper --reference toolbox --out " + Quote(dir));
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
 TEST(StudyCli, BadInputIsExitTwo) {
   const std::string dir = test_support::ScratchDir() + "study_bad";
   const CliResult a = RunCli("study paper");

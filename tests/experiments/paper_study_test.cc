@@ -268,6 +268,105 @@ TEST(PaperStudyReferenceTest, ReproducesSynGraspPcrWithSantelloSynergies) {
   }
 }
 
+// ---- The paper's own set-up (--reference syngrasp) -------------------------------------------------------
+
+// The bundled Santello matrix is the toolbox's (S_full of the reference data, written by SynGrasp).
+TEST(PaperStudySyngraspTest, BundledSantelloMatrixIsTheToolboxs) {
+  const Eigen::MatrixXd bundled =
+      LoadStudySynergyMatrix(std::string(GRASPQ_DATA_DIR) + "/synergies/santello_syngrasp.txt", 20);
+  const Eigen::MatrixXd golden = LoadStudySynergyMatrix(GoldenPath("precision5_ftip"), 20);
+  ASSERT_EQ(bundled.cols(), 15);
+  EXPECT_LE((bundled - golden).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+// The authors' script: a = 0.5·ones(1,15), cases '3'-'6'.
+TEST(PaperStudySyngraspTest, SetUpIsTheScripts) {
+  const PaperStudyOptions o = SyngraspReferenceOptions();
+  EXPECT_EQ(o.setup, "syngrasp");
+  EXPECT_EQ(o.pgr_method, quality::PgrMethod::kSyngrasp);
+  EXPECT_EQ(o.pcr.method, quality::PcrMethod::kBicchiCost);
+  EXPECT_DOUBLE_EQ(o.precision_alpha, 0.5);
+  EXPECT_DOUBLE_EQ(o.friction, 0.8);
+  EXPECT_DOUBLE_EQ(o.min_force, 1.0);
+  EXPECT_DOUBLE_EQ(o.max_force, 30.0);
+  ASSERT_EQ(o.power_contacts.size(), 6u);
+  const char* fingers[] = {"thumb", "index", "middle"};
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(o.power_contacts[static_cast<size_t>(k)].finger, fingers[k % 3]);
+    EXPECT_EQ(o.power_contacts[static_cast<size_t>(k)].link, k < 3 ? 3 : 4);
+    EXPECT_DOUBLE_EQ(o.power_contacts[static_cast<size_t>(k)].alpha, 0.5);
+  }
+  for (const auto& g : PaperGrasps(o.fingers, o.distal_link, o.precision_alpha)) {
+    if (g.name == "power6") continue;
+    for (const auto& c : g.contacts) EXPECT_DOUBLE_EQ(c.alpha, 0.5);
+  }
+}
+
+// The whole pipeline under the toolbox's set-up reproduces PGR_bruteforce where the reference data has the
+// grasps: the fingertip cases (α = 1; the reference data has no α = 0.5 case): Fig. 4's PGR of precision5 and
+// Fig. 5's of precision3 for nz = 1..6, and Fig. 4's PCR (the toolbox's all-sticking value, ~1e-12 = zero).
+TEST(PaperStudySyngraspTest, FigureFourAndFiveAreTheToolboxsNumbersForTheFingertipGrasps) {
+  PaperStudyOptions o = SyngraspReferenceOptions();
+  o.precision_alpha = 1.0;
+  o.friction_grid = {0.8};
+  o.max_force_grid = {30};
+  o.fig7_synergies = 1;
+  o.threads = 2;
+  o.statics_force_limits = true;
+  const Eigen::MatrixXd S = LoadStudySynergyMatrix(GoldenPath("precision5_ftip"), 20);
+  const PaperStudyResult r = RunPaperStudy(Hand(), PaperReferencePosture(), S, "santello", o);
+  std::ifstream in5(GoldenPath("precision5_ftip")), in3(GoldenPath("precision3_ftip"));
+  const nlohmann::json g5 = nlohmann::json::parse(in5), g3 = nlohmann::json::parse(in3);
+  ASSERT_EQ(r.fig4.size(), 6u);
+  for (int nz = 1; nz <= 6; ++nz) {
+    const double pgr5 = g5["PGR_bruteforce"]["PGR"][nz - 1].get<double>();
+    const RobustnessValue& v = r.fig4[static_cast<size_t>(nz - 1)].pgr;
+    EXPECT_NEAR(v.value, pgr5, 2e-3 * pgr5) << nz;
+    EXPECT_GE(v.value, pgr5 * (1 - 1e-12)) << nz;
+    EXPECT_LT(r.fig4[static_cast<size_t>(nz - 1)].pcr.value, 1e-9) << nz;  // SynGrasp: ~1e-12 (infeasible)
+    EXPECT_EQ(r.fig4[static_cast<size_t>(nz - 1)].pcr.status, "no_feasible_force") << nz;
+    const double pgr3 = g3["PGR_bruteforce"]["PGR"][nz - 1].get<double>();
+    for (const auto& row : r.fig5) {
+      if (row.grasp == "precision3" && row.nz == nz) {
+        EXPECT_NEAR(row.pgr.value, pgr3, 2e-3 * pgr3) << nz;
+        EXPECT_GE(row.pgr.value, pgr3 * (1 - 1e-12)) << nz;
+      }
+    }
+  }
+  // The statics column is computed (the URDF torque limits bound every contact force).
+  for (const auto& row : r.fig6) {
+    EXPECT_NE(row.q_f_statics.status, "not_computed") << row.grasp;
+    if (row.contacts >= 3) {
+      EXPECT_GT(row.q_f_statics.value, 0.0) << row.grasp;
+    }
+  }
+  EXPECT_EQ(r.fig7.front().q_f_statics.status, "force_closure");
+  // Side by side with graspq's set-up: every observation and every figure row carries both.
+  PaperStudyOptions g;
+  g.friction_grid = {0.8};
+  g.max_force_grid = {30};
+  g.max_synergies = 2;
+  g.fig7_synergies = 1;
+  g.threads = 2;
+  const PaperStudyResult rg = RunPaperStudy(Hand(), PaperReferencePosture(), S, "santello", g);
+  const nlohmann::json j = nlohmann::json::parse(
+      PaperStudyComparisonJson({{&r, CheckPaperObservations(r)}, {&rg, CheckPaperObservations(rg)}}));
+  EXPECT_EQ(j["setups"], nlohmann::json({"syngrasp", "graspq"}));
+  ASSERT_FALSE(j["observations"].empty());
+  for (const auto& ob : j["observations"]) {
+    EXPECT_TRUE(ob.contains("syngrasp") && ob.contains("graspq")) << ob["id"];
+  }
+  ASSERT_EQ(j["figures"]["fig4"].size(), 6u);
+  EXPECT_TRUE(j["figures"]["fig4"][1]["graspq"].is_object());
+  EXPECT_TRUE(j["figures"]["fig4"][5]["graspq"].is_null());  // graspq's run stopped at nz = 2
+  EXPECT_EQ(j["figures"]["fig4"][0]["syngrasp"]["pgr"]["value"].get<double>(), r.fig4[0].pgr.value);
+  EXPECT_EQ(j["per_setup"]["syngrasp"]["conventions"]["pgr_method"], "syngrasp");
+  EXPECT_EQ(j["per_setup"]["graspq"]["conventions"]["pgr_method"], "graspq");
+  const std::string csv = Fig4Csv(r) + Fig4Csv(rg, false);
+  EXPECT_EQ(ParseCsv(csv).size(), 1u + 6u + 2u);
+  EXPECT_EQ(csv.rfind("setup,nz,", 0), 0u);
+}
+
 TEST(PaperStudyOptionsTest, ResultsDoNotDependOnThreadsAndBadOptionsThrow) {
   PaperStudyOptions o;
   o.friction_grid = {0.8};

@@ -32,6 +32,7 @@
 #include "graspq/kinematics/hand_model.h"
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/grasp.h"
+#include "graspq/quality/pgr_method.h"
 #include "graspq/quality/robustness.h"
 
 namespace graspq::experiments {
@@ -60,9 +61,10 @@ struct StudyGraspSpec {
 /// The five grasps of the study in the order precision2, precision3, precision4, precision5, power6,
 /// for the fingers named `fingers` (thumb, index, middle, ring, little) whose distal link is number
 /// `distal_link` (4 for the anthropomorphic hand). Throws InputError if fingers has not 5 names.
+/// `precision_alpha` is α of the precision grasps' contacts on the distal link (1 = fingertip).
 std::vector<StudyGraspSpec> PaperGrasps(const std::vector<std::string>& fingers = {"thumb", "index", "middle",
                                                                                     "ring", "little"},
-                                        int distal_link = 4);
+                                        int distal_link = 4, double precision_alpha = 1.0);
 
 /// The PCR options the study uses by default: method kBicchiCost, other fields at their defaults.
 quality::PcrOptions DefaultStudyPcrOptions();
@@ -95,12 +97,34 @@ struct PaperStudyOptions {
   std::vector<LinkFractionContact> power_contacts;
   int distal_link = 4;  ///< Movable-link number of the distal phalanx.
   int threads = 1;      ///< Worker threads (results do not depend on it).
+  /// Name of the set-up, written in the `setup` column of the CSV files and in summary.json:
+  /// "graspq" (graspq's definitions, the default) or "syngrasp" (SyngraspReferenceOptions).
+  std::string setup = "graspq";
+  /// α of the precision grasps' contacts on the distal link (1 = fingertip; the authors' script: 0.5).
+  double precision_alpha = 1.0;
+  /// PGR definition. kSyngrasp: the toolbox's BruteForcePGR (quality/pgr_syngrasp.h), and Fig. 4's PCR
+  /// is the toolbox's too (its all-sticking combination: SGVcostPCR on the virtual object).
+  quality::PgrMethod pgr_method = quality::PgrMethod::kGraspq;
+  /// Also compute Q_F with force_limits = statics in Figs. 6 and 7 (the hand's URDF joint torque limits
+  /// and actuators at q_m, no contact caps; the column q_f_statics): what the hand could really exert.
+  bool statics_force_limits = false;
 
   /// Throws InputError naming the field: μ < 0, f_min < 0, f_max ≤ f_min, empty or non-finite grids,
   /// max_synergies < 1, fig7_synergies < 1, stiffness ≤ 0, threads < 1, power_contacts neither empty nor
-  /// of size 6, bad PCR or cone options.
+  /// of size 6, precision_alpha outside (0, 1], an empty setup name, bad PCR or cone options.
   void Validate() const;
 };
+
+/// The set-up of the paper's own computations, as the authors' script ran it
+/// (SynGrasp PGRscript_automatic_paper.m, cases '3'–'6', with BruteForcePGR.m): contacts at α = 0.5 of
+/// the distal link for the precision grasps (a = 0.5·ones(1,15)), the power grasp's six contacts at
+/// α = 0.5 of links 3 then 4 of thumb, index, middle in the script's order (thumb 3, index 3, middle 3,
+/// thumb 4, index 4, middle 4); the virtual object re-made for every combination and the rest of
+/// BruteForcePGR (PgrMethod::kSyngrasp, Bicchi cost with k = 0.001 N); μ = 0.8, f_min = 1 N, f_max = 30 N,
+/// Ks = I N/mm, Kq = I N·mm/rad (SI: 1000 N/m, 1e-3 N·m/rad), q_m; Santello's synergies are the caller's
+/// (data/synergies/santello_syngrasp.txt). setup = "syngrasp". The grids, nz range, threads and
+/// statics_force_limits are taken from `base`.
+PaperStudyOptions SyngraspReferenceOptions(const PaperStudyOptions& base = {});
 
 /// A PCR or PGR value and how it was obtained.
 struct RobustnessValue {
@@ -142,6 +166,7 @@ struct Fig6Row {
   std::string grasp;       ///< StudyGraspSpec::name.
   RobustnessValue pgr;     ///< PGR, fully actuated.
   EpsilonValue q_f;        ///< Q_F.
+  EpsilonValue q_f_statics;  ///< Q_F with the statics force limits (status "not_computed" unless asked).
 };
 
 /// Fig. 7 row (power grasp).
@@ -153,6 +178,7 @@ struct Fig7Row {
   RobustnessValue pgr_synergies;  ///< First fig7_synergies synergies.
   EpsilonValue q_f;
   EpsilonValue q_u;               ///< A = one actuator per finger.
+  EpsilonValue q_f_statics;       ///< Q_F with the statics force limits (status "not_computed" unless asked).
 };
 
 /// One of the paper's qualitative observations, checked on the computed data.
@@ -218,16 +244,32 @@ std::vector<Observation> CheckPaperObservations(const PaperStudyResult& result);
 
 /// fig4.csv: header line, then one row per Fig4Row (numbers with 17 significant digits; columns in
 /// docs/paper-study.md).
-std::string Fig4Csv(const PaperStudyResult& result);
+/// The first column is the set-up (PaperStudyOptions::setup); `header` = false leaves out the header line,
+/// to append a second set-up's rows.
+std::string Fig4Csv(const PaperStudyResult& result, bool header = true);
 /// fig5.csv, like Fig4Csv.
-std::string Fig5Csv(const PaperStudyResult& result);
-/// fig6.csv, like Fig4Csv.
-std::string Fig6Csv(const PaperStudyResult& result);
-/// fig7.csv, like Fig4Csv.
-std::string Fig7Csv(const PaperStudyResult& result);
+std::string Fig5Csv(const PaperStudyResult& result, bool header = true);
+/// fig6.csv, like Fig4Csv (with q_f_statics, q_f_statics_status).
+std::string Fig6Csv(const PaperStudyResult& result, bool header = true);
+/// fig7.csv, like Fig4Csv (with q_f_statics, q_f_statics_status).
+std::string Fig7Csv(const PaperStudyResult& result, bool header = true);
 
 /// JSON summary (text, 2-space indent): format tag, conventions, grasps (contact points and normals), the
 /// observations, and every figure's data. Layout: docs/paper-study.md.
 std::string PaperStudyJson(const PaperStudyResult& result, const std::vector<Observation>& observations);
+
+/// One set-up's study and its observations, for PaperStudyComparisonJson.
+struct StudySetupRun {
+  const PaperStudyResult* result = nullptr;
+  std::vector<Observation> observations;
+};
+
+/// JSON (text) with several set-ups side by side, in the order given (the paper's first): format
+/// `graspq.study.paper.comparison`; `setups` (names); `all_observations_hold` per set-up; `observations`:
+/// [{id, figures, statement, <setup>: {holds, numbers}, ...}]; `figures`: fig4..fig7 rows paired by their
+/// keys (fig4 nz; fig5 grasp, contacts, nz; fig6 sweep, μ, f_max, contacts, grasp; fig7 sweep, μ, f_max),
+/// each with one object per set-up (null where that set-up has no such row); `per_setup`: each set-up's
+/// conventions, grasps and Fig. 7 actuation. Throws InputError if `runs` is empty.
+std::string PaperStudyComparisonJson(const std::vector<StudySetupRun>& runs);
 
 }  // namespace graspq::experiments
