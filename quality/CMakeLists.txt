@@ -13,6 +13,8 @@ graspq_add_library(quality
     src/pcr_exact.cc
     src/pcr_bicchi.cc
     src/pgr_search.cc
+    src/pgr_method.cc
+    src/pgr_syngrasp.cc
     src/convex_hull.cc
     src/grasp.cc
     src/wrench_space.cc

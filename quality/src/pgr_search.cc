@@ -8,6 +8,7 @@
 
 #include "graspq/common/error.h"
 #include "graspq/common/parallel.h"
+#include "graspq/quality/pgr_syngrasp.h"
 #include "graspq/quality/robustness.h"
 #include "robustness_internal.h"
 
@@ -384,6 +385,7 @@ class PgrSearch {
 
 PgrResult ComputePgr(const RobustnessModel& model, const PgrOptions& options) {
   options.Validate();
+  if (options.method == PgrMethod::kSyngrasp) return ComputeSyngraspPgr(model, options);
   PgrSearch search(model, options);
   return search.Run();
 }
