@@ -38,10 +38,17 @@ add_library(graspq_app STATIC
   commands/plan_request.cc
   io/plan_json.cc
   commands/view.cc
+  commands/dataset.cc
+  commands/dataset_plan.cc
+  commands/dataset_status.cc
+  commands/dataset_merge.cc
+  commands/dataset_slurm.cc
+  commands/dataset_request.cc
+  commands/dataset_record.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)
-target_link_libraries(graspq_app PUBLIC graspq_app_io graspq::graspq graspq::experiments graspq::scene nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+target_link_libraries(graspq_app PUBLIC graspq_app_io graspq::graspq graspq::experiments graspq::scene graspq::dataset nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 graspq_warnings(graspq_app)
 
 add_executable(graspq_cli main.cc)

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   graspq::app::RegisterCompareActuationCommand(app, &selected);
   graspq::app::RegisterPlanCommand(app, &selected);
   graspq::app::RegisterViewCommand(app, &selected);
+  graspq::app::RegisterDatasetCommand(app, &selected);
   // @register-more
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -37,6 +37,7 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected);
 void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected);
 void RegisterStudyCommand(CLI::App& app, CommandAction* selected);
 void RegisterViewCommand(CLI::App& app, CommandAction* selected);
+void RegisterDatasetCommand(CLI::App& app, CommandAction* selected);
 
 /// Output formats shared by the subcommands.
 enum class OutputFormat { kJson, kTable };
