@@ -23,6 +23,8 @@ PACKAGES=(
   assimp-testmodels
   gnuplot-nox
   libtinygltf-dev
+  libhdf5-dev python3-h5py
+  slurm-wlm munge
   chromium libpng-dev
 
   pybind11-dev python3-dev python3-numpy python3-pytest

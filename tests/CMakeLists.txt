@@ -28,6 +28,7 @@ add_subdirectory(planner)
 add_subdirectory(experiments)
 add_subdirectory(scene)
 add_subdirectory(apps)
+add_subdirectory(dataset)
 add_subdirectory(cmake_export)
 # Python package tests: only when the module is built (not in the sanitizer build).
 if(TARGET graspq_python)

@@ -1,0 +1,9 @@
+# Tests of graspq::dataset (one file per header under test) and of `graspq dataset ...`.
+graspq_add_test(dataset_tests
+  SOURCES
+    manifest_test.cc
+    jobs_test.cc
+    job_file_test.cc
+    run_test.cc
+    status_merge_test.cc
+  LIBS graspq::dataset)
