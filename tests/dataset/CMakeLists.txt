@@ -7,3 +7,9 @@ graspq_add_test(dataset_tests
     run_test.cc
     status_merge_test.cc
   LIBS graspq::dataset)
+
+graspq_add_test(dataset_cli_tests
+  SOURCES
+    dataset_cli_test.cc
+  LIBS graspq::dataset nlohmann_json::nlohmann_json)
+add_dependencies(dataset_cli_tests graspq_cli)
