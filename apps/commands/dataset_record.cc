@@ -26,6 +26,7 @@ QualityColumn EpsilonColumn(const std::string& name, const std::vector<planner::
   QualityColumn q;
   q.name = name;
   q.units = "N";
+  q.bounds = true;
   nlohmann::json conventions = nlohmann::json::array();
   for (const auto& g : grasps) {
     const quality::EpsilonResult& r = g.measures.*field;
@@ -39,10 +40,12 @@ QualityColumn EpsilonColumn(const std::string& name, const std::vector<planner::
   return q;
 }
 
-// The optional measures: a column only when every grasp has the measure (the objective decides).
+// The optional measures: a column when the objective computes the measure (so that a job with zero grasps has
+// the same layout), and only if every grasp has it.
 template <typename Get>
-bool EveryGraspHas(const std::vector<planner::PlannedGrasp>& grasps, Get get) {
-  return !grasps.empty() && std::all_of(grasps.begin(), grasps.end(), [&](const auto& g) { return get(g).has_value(); });
+bool EveryGraspHas(const std::vector<planner::PlannedGrasp>& grasps, bool objective_computes, Get get) {
+  return objective_computes &&
+         std::all_of(grasps.begin(), grasps.end(), [&](const auto& g) { return get(g).has_value(); });
 }
 
 std::vector<QualityColumn> Qualities(const PlanJsonInput& in) {
@@ -50,8 +53,9 @@ std::vector<QualityColumn> Qualities(const PlanJsonInput& in) {
   std::vector<QualityColumn> cols = {EpsilonColumn("Q_S", grasps, &planner::GraspMeasures::q_s),
                                      EpsilonColumn("Q_F", grasps, &planner::GraspMeasures::q_f),
                                      EpsilonColumn("Q_U", grasps, &planner::GraspMeasures::q_u)};
-  if (EveryGraspHas(grasps, [](const auto& g) { return g.measures.q_u_worst; })) {
-    QualityColumn q{"Q_U_worst", {}, {}, {}, {}, "N", ""};
+  if (EveryGraspHas(grasps, in.options.objective == planner::Objective::kRobustQU,
+                    [](const auto& g) { return g.measures.q_u_worst; })) {
+    QualityColumn q{"Q_U_worst", {}, {}, {}, {}, "N", "", true};
     nlohmann::json conventions = nlohmann::json::array();
     for (const auto& g : grasps) {
       const quality::WorstCaseResult& w = *g.measures.q_u_worst;
@@ -64,13 +68,14 @@ std::vector<QualityColumn> Qualities(const PlanJsonInput& in) {
     q.conventions_json = conventions.dump();
     cols.push_back(q);
   }
+  const bool robust = planner::NeedsRobustness(in.options.objective);
   const nlohmann::json robustness_conventions = {
       {"friction", in.options.scoring.friction},
       {"pcr_method", quality::PcrMethodName(in.options.scoring.pcr.method)},
       {"pgr_max_evaluations", in.options.scoring.pgr_max_evaluations},
       {"force_limits", quality::ToString(in.options.scoring.force_limits)},
       {"definition", "docs/robustness.md (PCR eq. (18), PGR eq. (19))"}};
-  if (EveryGraspHas(grasps, [](const auto& g) { return g.measures.pcr; })) {
+  if (EveryGraspHas(grasps, robust, [](const auto& g) { return g.measures.pcr; })) {
     QualityColumn q{"PCR", {}, {}, {}, {}, "", robustness_conventions.dump()};
     for (const auto& g : grasps) {
       q.value.push_back(g.measures.pcr->value);
@@ -79,8 +84,8 @@ std::vector<QualityColumn> Qualities(const PlanJsonInput& in) {
     }
     cols.push_back(q);
   }
-  if (EveryGraspHas(grasps, [](const auto& g) { return g.measures.pgr; })) {
-    QualityColumn q{"PGR", {}, {}, {}, {}, "N", robustness_conventions.dump()};
+  if (EveryGraspHas(grasps, robust, [](const auto& g) { return g.measures.pgr; })) {
+    QualityColumn q{"PGR", {}, {}, {}, {}, "N", robustness_conventions.dump(), true};
     for (const auto& g : grasps) {
       q.value.push_back(g.measures.pgr->value);
       q.lower.push_back(g.measures.pgr->value);

@@ -25,7 +25,7 @@ void WriteQualities(hid_t grasps, const JobRecord& r, const std::string& file) {
     const Where w = At(file, "/grasps/qualities/" + c.name);
     Handle g = h5::CreateGroup(q.get(), c.name, At(file, "/grasps/qualities"));
     h5::WriteDoubles(g.get(), "value", c.value, w);
-    if (!c.lower.empty()) {
+    if (c.bounds) {
       h5::WriteDoubles(g.get(), "lower", c.lower, w);
       h5::WriteDoubles(g.get(), "upper", c.upper, w);
     }
@@ -45,7 +45,8 @@ std::vector<QualityColumn> ReadQualities(hid_t grasps, const std::string& file) 
     QualityColumn c;
     c.name = name;
     c.value = h5::ReadDoubleVector(g.get(), "value", wq);
-    if (h5::Exists(g.get(), "lower")) {
+    c.bounds = h5::Exists(g.get(), "lower");
+    if (c.bounds) {
       c.lower = h5::ReadDoubleVector(g.get(), "lower", wq);
       c.upper = h5::ReadDoubleVector(g.get(), "upper", wq);
     }

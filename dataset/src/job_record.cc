@@ -29,7 +29,7 @@ void JobRecord::Check() const {
   GRASPQ_DEMAND(score.size() == n && force_closure.size() == n, "score/force_closure sizes");
   for (const QualityColumn& q : qualities) {
     GRASPQ_DEMAND(q.value.size() == n && q.status.size() == n, q.name, ": sizes");
-    GRASPQ_DEMAND(q.lower.size() == q.upper.size() && (q.lower.empty() || q.lower.size() == n), q.name, ": bounds");
+    GRASPQ_DEMAND(q.lower.size() == q.upper.size() && q.lower.size() == (q.bounds ? n : 0), q.name, ": bounds");
   }
   GRASPQ_DEMAND(contact_offsets.size() == n + 1 && contact_offsets.front() == 0, "contact_offsets");
   for (std::size_t i = 0; i < n; ++i) GRASPQ_DEMAND(contact_offsets[i] <= contact_offsets[i + 1], "contact_offsets");

@@ -49,7 +49,7 @@ std::string ErrorOf(const std::string& path) {
   return "(no error)";
 }
 
-TEST(JobFile, RoundTripIsExact) {
+TEST(DatasetJobFile, RoundTripIsExact) {
   for (std::size_t n : {0u, 1u, 3u}) {
     JobRecord r = SyntheticRecord(n, 0.1);
     r.seed = 0xfedcba9876543210ULL;  // needs all 64 bits
@@ -65,7 +65,7 @@ TEST(JobFile, RoundTripIsExact) {
   }
 }
 
-TEST(JobFile, WriteLeavesNoTemporaryAndFailsCleanly) {
+TEST(DatasetJobFile, WriteLeavesNoTemporaryAndFailsCleanly) {
   const std::string dir = test_support::ScratchDir() + "atomic/";
   fs::create_directories(dir);
   WriteJobFile(dir + "a.h5", SyntheticRecord(2));
@@ -78,7 +78,7 @@ TEST(JobFile, WriteLeavesNoTemporaryAndFailsCleanly) {
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "a.h5");
 }
 
-TEST(JobFile, CorruptedFilesAreNamed) {
+TEST(DatasetJobFile, CorruptedFilesAreNamed) {
   const std::string dir = test_support::ScratchDir();
   const std::string good = dir + "good.h5";
   WriteJobFile(good, SyntheticRecord(3));

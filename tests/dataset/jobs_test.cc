@@ -18,14 +18,14 @@ using testing::Obj;
 
 Manifest Parse(const std::string& text) { return ParseManifestText(text, "m.json"); }
 
-TEST(Jobs, Fnv1aMatchesThePublishedTestVectors) {
+TEST(DatasetJobs, Fnv1aMatchesThePublishedTestVectors) {
   // FNV-1a 64 test vectors (Fowler, Noll, Vo; draft-eastlake-fnv).
   EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
   EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
   EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ULL);
 }
 
-TEST(Jobs, ObjectMajorOrderAndKeys) {
+TEST(DatasetJobs, ObjectMajorOrderAndKeys) {
   const Manifest m = Parse(ManifestText(Obj("mug.obj") + "," + Obj("banana.obj"), Hand("parallel_jaw") + "," +
                                                                                      Hand("barrett_like")));
   const std::vector<Job> jobs = ExpandJobs(m);
@@ -40,7 +40,7 @@ TEST(Jobs, ObjectMajorOrderAndKeys) {
   }
 }
 
-TEST(Jobs, SeedDependsOnTheKeyAndDatasetSeedOnly) {
+TEST(DatasetJobs, SeedDependsOnTheKeyAndDatasetSeedOnly) {
   const std::string hands = Hand("parallel_jaw") + "," + Hand("barrett_like");
   const auto a = ExpandJobs(Parse(ManifestText(Obj("mug.obj") + "," + Obj("banana.obj"), hands)));
   const auto b = ExpandJobs(Parse(ManifestText(Obj("banana.obj") + "," + Obj("mug.obj") + "," + Obj("bottle.obj"), hands)));
@@ -61,7 +61,7 @@ TEST(Jobs, SeedDependsOnTheKeyAndDatasetSeedOnly) {
   EXPECT_NE(DeriveJobSeed(5, "mug__parallel_jaw"), DeriveJobSeed(6, "mug__parallel_jaw"));
 }
 
-TEST(Jobs, ShardsPartitionTheJobs) {
+TEST(DatasetJobs, ShardsPartitionTheJobs) {
   const auto jobs = ExpandJobs(Parse(ManifestText(Obj("mug.obj") + "," + Obj("banana.obj") + "," + Obj("bottle.obj"),
                                                   Hand("parallel_jaw") + "," + Hand("barrett_like"))));
   for (std::size_t n = 1; n <= 8; ++n) {
@@ -77,7 +77,7 @@ TEST(Jobs, ShardsPartitionTheJobs) {
   }
 }
 
-TEST(Jobs, KeyCollisionThroughTheSeparatorIsADuplicateJob) {
+TEST(DatasetJobs, KeyCollisionThroughTheSeparatorIsADuplicateJob) {
   const std::string objects = "{\"path\": \"" GRASPQ_DATA_DIR "/objects/mug.obj\", \"name\": \"a__b\"}," +
                               std::string("{\"path\": \"" GRASPQ_DATA_DIR "/objects/banana.obj\", \"name\": \"a\"}");
   const std::string hands = "{\"urdf\": \"" GRASPQ_DATA_DIR "/hands/parallel_jaw/parallel_jaw.urdf\", \"name\": \"c\"}," +
@@ -92,7 +92,7 @@ TEST(Jobs, KeyCollisionThroughTheSeparatorIsADuplicateJob) {
   }
 }
 
-TEST(Jobs, ManifestIdTracksWhatTheResultsDependOn) {
+TEST(DatasetJobs, ManifestIdTracksWhatTheResultsDependOn) {
   const std::string objects = Obj("mug.obj"), hands = Hand("parallel_jaw");
   const auto id = [](const std::string& text) {
     const Manifest m = ParseManifestText(text, "m.json");

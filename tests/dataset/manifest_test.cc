@@ -23,7 +23,7 @@ std::string ErrorOf(const std::string& text) {
   return "(no error)";
 }
 
-TEST(Manifest, BundledExampleParses) {
+TEST(DatasetManifest, BundledExampleParses) {
   const Manifest m = ParseManifest(GRASPQ_DATA_DIR "/datasets/bundled_small.json");
   ASSERT_EQ(m.objects.size(), 3u);  // sphere, the glob's one box .obj, cylinder
   EXPECT_EQ(m.objects[0].name, "sphere_r40mm");
@@ -38,7 +38,7 @@ TEST(Manifest, BundledExampleParses) {
   EXPECT_NE(m.planner_json.find("\"samples\":128"), std::string::npos);
 }
 
-TEST(Manifest, GlobIsSortedAndRelativeToTheManifest) {
+TEST(DatasetManifest, GlobIsSortedAndRelativeToTheManifest) {
   const std::string path = WriteScratch(
       "glob.json", ManifestText("{\"glob\": \"" GRASPQ_DATA_DIR "/objects/*.obj\", \"scale\": 2}", Hand("parallel_jaw")));
   const Manifest m = ParseManifest(path);
@@ -47,7 +47,7 @@ TEST(Manifest, GlobIsSortedAndRelativeToTheManifest) {
   for (const auto& o : m.objects) EXPECT_EQ(o.scale, 2.0);
 }
 
-TEST(Manifest, BadInputNamesTheEntry) {
+TEST(DatasetManifest, BadInputNamesTheEntry) {
   const std::string hand = Hand("parallel_jaw");
   const struct {
     std::string text, expected;
@@ -79,7 +79,7 @@ TEST(Manifest, BadInputNamesTheEntry) {
   }
 }
 
-TEST(Manifest, UnreadableFileIsNamed) {
+TEST(DatasetManifest, UnreadableFileIsNamed) {
   try {
     ParseManifest("/nonexistent/m.json");
     FAIL();

@@ -46,7 +46,7 @@ struct Fixture {
   }
 };
 
-TEST(Run, PlansEveryJobOnceAndRecordsIdentity) {
+TEST(DatasetRun, PlansEveryJobOnceAndRecordsIdentity) {
   Fixture f("run_all");
   const RunSummary s = f.Run();
   EXPECT_EQ(s.jobs, 6u);
@@ -64,7 +64,7 @@ TEST(Run, PlansEveryJobOnceAndRecordsIdentity) {
   EXPECT_EQ(ReadIndex(f.dir).jobs.size(), 6u);
 }
 
-TEST(Run, RerunSkipsCompletedJobs) {
+TEST(DatasetRun, RerunSkipsCompletedJobs) {
   Fixture f("run_resume");
   f.Run({0, 2});
   EXPECT_EQ(f.planned.size(), 3u);
@@ -82,7 +82,7 @@ TEST(Run, RerunSkipsCompletedJobs) {
   EXPECT_TRUE(f.planned.empty());
 }
 
-TEST(Run, AFailingJobIsRecordedAndTheRunGoesOn) {
+TEST(DatasetRun, AFailingJobIsRecordedAndTheRunGoesOn) {
   Fixture f("run_fail");
   f.fail = {f.jobs[1].key};
   const RunSummary s = f.Run();
@@ -101,7 +101,7 @@ TEST(Run, AFailingJobIsRecordedAndTheRunGoesOn) {
   EXPECT_EQ(ReadJobFile(JobFilePath(f.dir, f.jobs[1].key)).status, JobStatus::kDone);
 }
 
-TEST(Run, CorruptedFilesAndLeftoverTemporariesAreReplanned) {
+TEST(DatasetRun, CorruptedFilesAndLeftoverTemporariesAreReplanned) {
   Fixture f("run_corrupt");
   f.Run();
   const std::string path = JobFilePath(f.dir, f.jobs[2].key);
@@ -115,7 +115,7 @@ TEST(Run, CorruptedFilesAndLeftoverTemporariesAreReplanned) {
   EXPECT_NO_THROW(ReadJobFile(path));
 }
 
-TEST(Run, ADirectoryOfAnotherManifestIsRefused) {
+TEST(DatasetRun, ADirectoryOfAnotherManifestIsRefused) {
   Fixture f("run_other");
   const Manifest other = ParseManifestText(ManifestText(Obj("mug.obj"), Hand("parallel_jaw")), "other.json");
   try {

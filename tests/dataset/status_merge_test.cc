@@ -51,7 +51,7 @@ std::string MergeError(const std::string& dir, MergeOptions options = {}) {
   return "(merged)";
 }
 
-TEST(Status, CompleteDataset) {
+TEST(DatasetStatus, CompleteDataset) {
   Dataset d("st_complete", {0, 1});
   const DatasetStatus s = ScanDataset(d.dir);
   EXPECT_TRUE(s.Complete());
@@ -61,7 +61,7 @@ TEST(Status, CompleteDataset) {
   EXPECT_TRUE(s.resubmit.empty());
 }
 
-TEST(Status, MissingShardsGiveTheArrayIndicesToResubmit) {
+TEST(DatasetStatus, MissingShardsGiveTheArrayIndicesToResubmit) {
   Dataset d("st_missing", {1, 3});  // jobs 1 only (indices 0..3, shard 1/3)
   const DatasetStatus s = ScanDataset(d.dir);
   EXPECT_EQ(s.done, 1u);
@@ -75,7 +75,7 @@ TEST(Status, MissingShardsGiveTheArrayIndicesToResubmit) {
       << error;
 }
 
-TEST(Status, FailedJobsBlockTheMergeUnlessAllowed) {
+TEST(DatasetStatus, FailedJobsBlockTheMergeUnlessAllowed) {
   Dataset d("st_failed", {0, 1}, "mug__barrett_like");
   const DatasetStatus s = ScanDataset(d.dir);
   EXPECT_EQ(s.failed, 1u);
@@ -87,7 +87,7 @@ TEST(Status, FailedJobsBlockTheMergeUnlessAllowed) {
   EXPECT_EQ(ReadMergedJob(d.dir + "/merged.h5", "mug__barrett_like").status, JobStatus::kFailed);
 }
 
-TEST(Status, CorruptedDuplicateAndForeignFilesAreNamed) {
+TEST(DatasetStatus, CorruptedDuplicateAndForeignFilesAreNamed) {
   Dataset d("st_problems");
   fs::resize_file(d.File(3), fs::file_size(d.File(3)) / 2);                 // corrupted
   fs::copy_file(d.File(0), d.dir + "/jobs/copy of job 0.h5");               // duplicate
@@ -111,7 +111,7 @@ TEST(Status, CorruptedDuplicateAndForeignFilesAreNamed) {
       << error;
 }
 
-TEST(Merge, CopiesEveryJobUnchanged) {
+TEST(DatasetMerge, CopiesEveryJobUnchanged) {
   Dataset d("mg_ok");
   const MergeSummary m = MergeDataset(d.dir, d.dir + "/merged.h5");
   EXPECT_EQ(m.jobs, 4u);
@@ -127,7 +127,7 @@ TEST(Merge, CopiesEveryJobUnchanged) {
   EXPECT_THROW(ReadMergedJob(d.dir + "/merged.h5", "nope"), InputError);
 }
 
-TEST(Status, NotADatasetDirectory) {
+TEST(DatasetStatus, NotADatasetDirectory) {
   try {
     ScanDataset(test_support::ScratchDir() + "nothing_here");
     FAIL();

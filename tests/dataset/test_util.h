@@ -44,7 +44,7 @@ inline JobRecord SyntheticRecord(std::size_t n, double salt = 0) {
   r.joint_values.shape = {n, 2};
   r.activation.shape = {n, 1};
   r.contact_offsets = {0};
-  QualityColumn q{"Q_U", {}, {}, {}, {}, "N", "[]"};
+  QualityColumn q{"Q_U", {}, {}, {}, {}, "N", "[]", true};
   QualityColumn p{"PCR", {}, {}, {}, {}, "N", "{}"};
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 16; ++k) {

@@ -24,13 +24,14 @@ struct DoubleArray {
 struct QualityColumn {
   std::string name;                  ///< "Q_S", "Q_F", "Q_U", "Q_U_worst", "PCR", "PGR".
   std::vector<double> value;         ///< n values (units in `units`).
-  std::vector<double> lower, upper;  ///< n certified bounds, or empty when the measure has none.
+  std::vector<double> lower, upper;  ///< n certified bounds when `bounds` (else empty).
   std::vector<std::string> status;   ///< n status names (e.g. "force_closure").
   std::string units;                 ///< "N", "N^2", ...
   std::string conventions_json;      ///< The conventions it was computed with (force limits, ρ, cone, ...), JSON.
+  bool bounds = false;               ///< The measure has certified bounds (lower/upper are written, also for n = 0).
   bool operator==(const QualityColumn& o) const {
     return name == o.name && value == o.value && lower == o.lower && upper == o.upper && status == o.status &&
-           units == o.units && conventions_json == o.conventions_json;
+           units == o.units && conventions_json == o.conventions_json && bounds == o.bounds;
   }
 };
 
