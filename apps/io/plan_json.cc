@@ -257,6 +257,9 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
         {"refine_evaluations", s.refine_evaluations},
         {"refine_time_limited", s.refine_time_limited},
         {"evaluations_per_second", s.evaluations_per_second},
+        {"force_closure", s.force_closure},
+        {"distinct_force_closure", s.distinct_force_closure},
+        {"distinct_force_closure_per_second", s.distinct_force_closure_per_second},
         {"collision_checks", s.collision_checks},
         {"seed", s.seed},
         {"threads", s.threads},
@@ -283,6 +286,8 @@ std::string PlanResultTable(const nlohmann::json& doc) {
   t << "status: " << doc["status"].get<std::string>() << " - " << doc["message"].get<std::string>() << "\n";
   t << "samples " << sum["samples"].get<std::uint64_t>() << " (" << std::setprecision(0)
     << sum["evaluations_per_second"].get<double>() << "/s), accepted " << sum["accepted"].get<std::uint64_t>()
+    << ", distinct force closure " << sum["distinct_force_closure"].get<std::uint64_t>() << " ("
+    << std::setprecision(1) << sum["distinct_force_closure_per_second"].get<double>() << "/s)"
     << ", stopped by " << sum["stop_reason"].get<std::string>() << ", seed " << sum["seed"].get<std::uint64_t>()
     << ", " << sum["threads"].get<int>() << " thread(s), " << std::setprecision(2)
     << sum["timings_s"]["total"].get<double>() << " s\n";

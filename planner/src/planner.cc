@@ -346,6 +346,18 @@ std::vector<std::size_t> DistinctTop(const std::vector<Entry>& pool, std::size_t
   return out;
 }
 
+/// Counts a certified force-closure sample, and as distinct when it is ≥ distinct_distance from every
+/// distinct one so far (in candidate order: deterministic whatever the thread count).
+void CountForceClosure(const Eigen::Isometry3d& X_WH, const PlannerOptions& o, std::vector<Eigen::Isometry3d>* distinct,
+                       PlanSummary* sum) {
+  ++sum->force_closure;
+  for (const auto& X : *distinct) {
+    if (PoseDistance(X, X_WH, o.distinct_angle_scale) < o.distinct_distance) return;
+  }
+  distinct->push_back(X_WH);
+  ++sum->distinct_force_closure;
+}
+
 GraspSample Perturb(const GraspSample& s, const Eigen::VectorXd& x) {
   GraspSample p = s;
   p.X_WH.translation() += x.head<3>();
@@ -385,6 +397,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
   const double sampling_deadline = o.time_limit * (1 - refine_share);
   const std::size_t pool_cap = std::max<std::size_t>(256, 16 * K);
   std::vector<Entry> pool;
+  std::vector<Eigen::Isometry3d> distinct_fc;  // wrist poses of the distinct certified force-closure samples
   const auto t_sampling = Clock::now();
   const std::uint64_t total = static_cast<std::uint64_t>(o.max_samples);
   const std::uint64_t batch = static_cast<std::uint64_t>(o.batch_size);
@@ -411,6 +424,7 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
       if (e.sample.approach) ++sum.approach_samples;
       sum.times += e.eval.times;
       sum.collision_checks += static_cast<std::uint64_t>(e.eval.closing.stats.collision_checks);
+      if (e.eval.value.force_closure) CountForceClosure(e.sample.X_WH, o, &distinct_fc, &sum);
       if (!e.eval.rejection.empty()) {
         ++sum.rejections[e.eval.rejection];
         if (e.eval.rejection == kRejectNumericalFailure) result.failures.push_back(FailureOf(e.index, "sampling", e.eval));
@@ -466,6 +480,8 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
   sum.sampling_seconds = Since(t_sampling);
   sum.evaluations_per_second =
       sum.sampling_seconds > 0 ? static_cast<double>(sum.samples) / sum.sampling_seconds : 0.0;
+  sum.distinct_force_closure_per_second =
+      sum.sampling_seconds > 0 ? static_cast<double>(sum.distinct_force_closure) / sum.sampling_seconds : 0.0;
 
   // ---- Refinement of the best distinct candidates ----
   const auto t_refine = Clock::now();

@@ -52,6 +52,8 @@ TEST_P(PlanRescore, WritesGraspsThatGraspqScoreReproduces) {
   EXPECT_EQ(summary["seed"], 1);
   EXPECT_TRUE(summary["rejections"].is_object());
   EXPECT_GT(summary["evaluations_per_second"].get<double>(), 0.0);
+  EXPECT_LE(summary["distinct_force_closure"].get<std::uint64_t>(), summary["force_closure"].get<std::uint64_t>());
+  EXPECT_GE(summary["distinct_force_closure"].get<std::uint64_t>(), 1u);
   EXPECT_TRUE(summary["versions"].contains("ompl"));
   for (const json& g : doc["grasps"]) {
     for (const char* field : {"wrist_pose", "pregrasp_pose", "joint_values", "activation", "hand_contacts",

@@ -108,9 +108,22 @@ TEST(PlannerRun, ParallelJawOnBoxFindsForceClosureAndIsDeterministicAcrossThread
   EXPECT_EQ(total, r2.summary.samples);
   // Parallel jaw contacts come in patches: several per jaw (two point contacts are never force closure).
   for (const auto& g : r2.grasps) EXPECT_GE(g.contacts.size(), 4u);
+  // Objective qu accepts exactly the certified force-closure samples; the distinct ones are counted with the
+  // returned grasps' criterion, in candidate order.
+  EXPECT_EQ(r2.summary.force_closure, r2.summary.accepted);
+  EXPECT_GE(r2.summary.distinct_force_closure, 2u);
+  EXPECT_LT(r2.summary.distinct_force_closure, r2.summary.force_closure);
+  EXPECT_GT(r2.summary.distinct_force_closure_per_second, 0.0);
   o.threads = 1;
   const PlanResult r1 = PlanGrasps(hand, box, scene, o);
   ExpectSameGrasps(r1, r2);
+  EXPECT_EQ(r1.summary.force_closure, r2.summary.force_closure);
+  EXPECT_EQ(r1.summary.distinct_force_closure, r2.summary.distinct_force_closure);
+  // The two limits of the distinctness criterion: every sample distinct, or all one grasp.
+  o.distinct_distance = 1e-12;
+  EXPECT_EQ(PlanGrasps(hand, box, scene, o).summary.distinct_force_closure, r2.summary.force_closure);
+  o.distinct_distance = 10.0;
+  EXPECT_EQ(PlanGrasps(hand, box, scene, o).summary.distinct_force_closure, 1u);
 }
 
 TEST(PlannerRun, AFailingCandidateEvaluationStaysLocalAndIsKeptForAReproducer) {

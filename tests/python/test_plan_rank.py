@@ -12,7 +12,7 @@ import graspq
 from test_quality import assert_json_close
 
 # Keys whose values are measured times (they differ between any two runs).
-TIMING_KEYS = ("seconds", "timings_s", "evaluations_per_second")
+TIMING_KEYS = ("seconds", "timings_s", "evaluations_per_second", "distinct_force_closure_per_second")
 
 
 def strip_timings(doc):

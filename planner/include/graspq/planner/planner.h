@@ -167,6 +167,13 @@ struct PlanSummary {
   double approach_seconds = 0;       ///< Wall time of the approach checks.
   double total_seconds = 0;          ///< Wall time of PlanGrasps.
   double evaluations_per_second = 0; ///< samples / sampling_seconds.
+  /// Sampled candidates whose force closure was certified (Q_ε of the objective's space computed with a
+  /// positive certified lower bound; candidates cut by the cheap bound first are not counted: unknown).
+  std::uint64_t force_closure = 0;
+  /// Of which pairwise distinct (greedy in candidate order, PoseDistance ≥ distinct_distance, the same
+  /// criterion as the returned grasps): the figure that measures a planner's yield.
+  std::uint64_t distinct_force_closure = 0;
+  double distinct_force_closure_per_second = 0;  ///< distinct_force_closure / sampling_seconds.
   PhaseTimes times;                  ///< Summed over threads, sampling + refinement.
   std::uint64_t collision_checks = 0;  ///< FCL queries.
   std::uint64_t seed = 0;
