@@ -47,7 +47,8 @@ nlohmann::json MeasuresJson(const planner::GraspMeasures& m, const planner::Scor
     j["PCR"] = {{"value", m.pcr->value},
                 {"status", quality::PcrStatusName(m.pcr->status)},
                 {"method", quality::PcrMethodName(m.pcr->method)},
-                {"min_margin_N", m.pcr->min_margin}};
+                {"min_margin_N", m.pcr->min_margin},
+                {"gap_N", Num(m.pcr->gap)}};
   }
   if (m.pgr) {
     j["PGR"] = {{"value", m.pgr->value},

@@ -272,6 +272,13 @@ json PcrToJson(const quality::PcrResult& r, const quality::PcrOptions& o, double
   j["internal_force_dimension"] = r.internal_force_dimension;
   j["rank_grasp_matrix"] = r.rank_grasp_matrix;
   if (r.method == quality::PcrMethod::kBicchiCost) j["bicchi_cost"] = r.bicchi_cost;
+  // The certificate behind the status (exact solve; docs/robustness.md "Status").
+  j["certificate"] = {{"dual_bound_N", std::isfinite(r.dual_bound) ? json(r.dual_bound) : json(nullptr)},
+                      {"gap_N", std::isfinite(r.gap) ? json(r.gap) : json(nullptr)},
+                      {"primal_residual_N", r.primal_residual},
+                      {"dual_residual", r.dual_residual},
+                      {"solver_status", quality::SocpStatusName(r.solver_status)},
+                      {"optimality_tolerance", o.optimality_tolerance}};
   j["active_constraints"] = MarginsJson(r.active);
   j["force_world_N"] = PerContact(r.force_world);
   j["internal_force_world_N"] = PerContact(r.internal_force_world);

@@ -70,7 +70,9 @@ nlohmann::json RobustnessFieldsToJson(const quality::RobustnessModel& model);
 
 /// {"value", "method", "status", "min_margin_N", "sigma_max_GKR", "internal_force_dimension",
 ///  "active_constraints": [{"contact", "margin", "value_N"}], "force_world_N": [[fx,fy,fz] per contact],
-///  "internal_force_world_N": [...], "bicchi_cost" (bicchi only), "units", "conventions"}.
+///  "internal_force_world_N": [...], "bicchi_cost" (bicchi only), "certificate": {"dual_bound_N",
+///  "gap_N" (null when not finite), "primal_residual_N", "dual_residual", "solver_status",
+///  "optimality_tolerance"}, "units", "conventions"}.
 nlohmann::json PcrToJson(const quality::PcrResult& result, const quality::PcrOptions& options,
                          double torque_scale);
 

@@ -112,6 +112,7 @@ const char* PcrStatusName(PcrStatus status) {
     case PcrStatus::kRankDeficient: return "rank_deficient";
     case PcrStatus::kUnbounded: return "unbounded";
     case PcrStatus::kSolverFailure: return "solver_failure";
+    case PcrStatus::kCapped: return "capped";
   }
   return "?";
 }
@@ -132,6 +133,12 @@ void PcrOptions::Validate() const {
                       "PCR: grasp_rank_tolerance must be in [1e-7, 1), got ", grasp_rank_tolerance);
   GRASPQ_THROW_UNLESS(feasibility_tolerance >= 0.0 && feasibility_tolerance < 1.0,
                       "PCR: feasibility_tolerance must be in [0, 1), got ", feasibility_tolerance);
+  GRASPQ_THROW_UNLESS(optimality_tolerance > 0.0 && optimality_tolerance < 1.0,
+                      "PCR: optimality_tolerance must be in (0, 1), got ", optimality_tolerance);
+  GRASPQ_THROW_UNLESS(recession_tolerance >= 0.0 && recession_tolerance < 1.0,
+                      "PCR: recession_tolerance must be in [0, 1), got ", recession_tolerance);
+  GRASPQ_THROW_UNLESS(std::isfinite(capped_radius) && capped_radius > 0.0,
+                      "PCR: capped_radius must be finite and > 0, got ", capped_radius);
   internal_forces.Validate();
   socp.Validate();
 }

@@ -87,6 +87,13 @@ PcrResult SolveBicchi(const Prepared& p, const Structure& s, const PcrOptions& o
     r.bicchi_cost = BicchiCost(p, s, v, exact.y, nullptr, nullptr) / nca;
     return r;
   }
+  if (exact.status == PcrStatus::kCapped) {
+    // Undecided boundedness: the cost at the exact point gives a lower bound nc / V(y) ≤ nc / V*.
+    const BicchiV v(opt.bicchi_k);
+    r.bicchi_cost = BicchiCost(p, s, v, exact.y, nullptr, nullptr) / nca;
+    r.value = 1.0 / r.bicchi_cost;
+    return r;
+  }
   const BicchiV v(opt.bicchi_k);
   const int d = s.E.dimension;
   Eigen::VectorXd y = exact.y;

@@ -67,6 +67,16 @@ void SocpOptions::Validate() const {
                       max_newton_steps);
 }
 
+const char* SocpStatusName(SocpStatus status) {
+  switch (status) {
+    case SocpStatus::kOptimal: return "optimal";
+    case SocpStatus::kIterationLimit: return "iteration_limit";
+    case SocpStatus::kNumericalIssue: return "numerical_issue";
+    case SocpStatus::kStalled: return "stalled";
+  }
+  return "?";
+}
+
 double SocpMinSlack(const SocpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x) {
   const Eigen::VectorXd z = problem.A * x + problem.b;
   double slack = std::numeric_limits<double>::infinity();
@@ -165,6 +175,7 @@ SocpResult SolveSocp(const SocpProblem& problem, const Eigen::Ref<const Eigen::V
   int steps = 0;
   bool converged = false;
   bool trouble = false;
+  bool stalled_last = false;  // the final centring ended in a stalled line search
   const double loose = 1e-3;  // λ²/2 ending an intermediate centring (long-step path following)
   while (steps < options.max_newton_steps) {
     const bool last = theta / tau <= options.gap_tolerance;
@@ -218,9 +229,12 @@ SocpResult SolveSocp(const SocpProblem& problem, const Eigen::Ref<const Eigen::V
         }
       }
       if (!accepted) {
-        // No measurable decrease: rounding dominates, the point is as centred as it gets.
+        // No measurable decrease: rounding dominates, the point is taken as centred, but the stall is
+        // recorded (the final gap is then unproven: status kStalled).
         if (lambda2 < 1e-4) {
           centred = true;
+          ++result.stalled_line_searches;
+          stalled_last = last;
           break;
         }
         trouble = true;
@@ -305,7 +319,7 @@ SocpResult SolveSocp(const SocpProblem& problem, const Eigen::Ref<const Eigen::V
   result.value = problem.c.dot(result.x);
   result.gap = theta / tau;
   result.newton_steps = steps;
-  result.status = converged ? SocpStatus::kOptimal
+  result.status = converged ? (stalled_last ? SocpStatus::kStalled : SocpStatus::kOptimal)
                             : (trouble ? SocpStatus::kNumericalIssue : SocpStatus::kIterationLimit);
   return result;
 }

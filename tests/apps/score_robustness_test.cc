@@ -161,6 +161,13 @@ TEST(ScoreRobustness, CliAddsPcrPgrAndInternalForces) {
   // The analytic tripod optimum: t* = c f_max / (1 + c), c = μ/√(1+μ²).
   const double c = 0.5 / std::sqrt(1.25);
   EXPECT_NEAR(m["PCR"]["min_margin_N"].get<double>(), c * 10.0 / (1.0 + c), 1e-7);
+  // The certificate behind "optimal": the dual bound is above the analytic optimum, the gap within
+  // the recorded tolerance times the force scale (f_max = 10 N).
+  const json& cert = m["PCR"]["certificate"];
+  EXPECT_GE(cert["dual_bound_N"].get<double>(), c * 10.0 / (1.0 + c) - 1e-12);
+  EXPECT_LE(cert["gap_N"].get<double>(), cert["optimality_tolerance"].get<double>() * 10.0);
+  EXPECT_EQ(cert["solver_status"], "optimal");
+  EXPECT_EQ(cert["primal_residual_N"].get<double>(), 0.0);
 
   const CliResult b = RunCli("score --pcr-method bicchi_cost '" + path + "'");
   ASSERT_EQ(b.exit_code, 0) << b.err;

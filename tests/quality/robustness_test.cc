@@ -8,7 +8,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "graspq/common/error.h"
 #include "graspq/quality/grasp_matrix.h"
@@ -220,7 +225,8 @@ TEST(Pcr, ExactAgreesWithIndependentSolverOnRandomGrasps) {
     const RobustnessModel m = RandomGrasp(seed, spec);
     const PcrResult r = ComputePcr(m);
     ASSERT_TRUE(r.status == PcrStatus::kOptimal || r.status == PcrStatus::kNoFeasibleForce)
-        << "seed " << seed << " " << PcrStatusName(r.status);
+        << "seed " << seed << " " << PcrStatusName(r.status) << " gap " << r.gap << " dual "
+        << r.dual_residual << " socp " << SocpStatusName(r.solver_status);
     const Reference ref = BuildReference(m);
     ASSERT_EQ(ref.E.cols(), r.internal_force_dimension) << "seed " << seed;
     // Primal check: the reported force is f0 + (a vector of E) and its margins give t*.
@@ -234,16 +240,24 @@ TEST(Pcr, ExactAgreesWithIndependentSolverOnRandomGrasps) {
     if (ref.E.cols() == 0) continue;
     // The solver's dual certificate: bound within 1e-5 N of the primal value, residual small (the
     // barrier's Hessian is ill-conditioned at the last τ: the certificate is good to ~1e-6).
+    // Status optimal / no_feasible_force promises a certified gap ≤ optimality_tolerance · F (F = the
+    // force scale).
     const bool tight = std::abs(r.dual_bound - r.min_margin) < 1e-8 && r.dual_residual < 1e-10;
-    EXPECT_LT(std::abs(r.dual_bound - r.min_margin), 1e-5) << "seed " << seed;
-    EXPECT_LT(r.dual_residual, 1e-6) << "seed " << seed;
+    double F = std::max(m.min_force, ref.f0.cwiseAbs().maxCoeff());
+    for (const Contact& c : m.contacts) F = std::max(F, c.max_force);
+    EXPECT_LE(r.gap, PcrOptions().optimality_tolerance * F) << "seed " << seed;
+    EXPECT_LE(r.dual_residual, PcrOptions().optimality_tolerance) << "seed " << seed;
     const bool kkt_ok = CheckKkt(m, ref, r);
     if (kkt_ok) ++kkt;
     // Independent solver.
     Eigen::VectorXd y;
     const double t_ref = NloptMinMargin(ref, &y);
-    // Ours is optimal: the independent point is never better (beyond rounding).
+    // Ours is optimal: the independent point is never better (beyond rounding), and the certified
+    // upper bound really bounds it.
     EXPECT_LE(t_ref, r.min_margin + 1e-8) << "seed " << seed;
+    EXPECT_GE(r.dual_bound, t_ref - 1e-12 * std::max(1.0, std::abs(t_ref))) << "seed " << seed;
+    EXPECT_NEAR(r.gap, r.dual_bound - r.min_margin, 1e-12 * std::max(1.0, std::abs(r.dual_bound)));
+    EXPECT_EQ(r.primal_residual, 0.0) << "seed " << seed;
     const double scale = std::max(1.0, std::abs(r.min_margin));
     if (std::abs(t_ref - r.min_margin) > 1e-6 * scale) {
       // SLSQP occasionally stalls short of the optimum (by ~1e-6 relative); then ours must be the
@@ -346,6 +360,192 @@ TEST(Pcr, StatusesForInfeasibleRankDeficientAndUnbounded) {
   }
 }
 
+// The unbounded PCR's direction is checked independently: its homogeneous margins (no f₀, f_min = 0)
+// are all positive, so every margin grows without bound along it.
+TEST(Pcr, UnboundedDirectionRaisesEveryMargin) {
+  RobustnessModel m = TripodModel(0.5, 10.0, 1.0);
+  m.limit_force_magnitude = false;
+  const PcrResult r = ComputePcr(m);
+  ASSERT_EQ(r.status, PcrStatus::kUnbounded);
+  const std::vector<double> d = WorldMargins(m.contacts, 0.0, r.internal_force_world);
+  for (std::size_t i = 0; i < m.contacts.size(); ++i) {
+    EXPECT_GT(d[3 * i], 0.0);      // normal force
+    EXPECT_GT(d[3 * i + 1], 0.0);  // friction (d[3i+2] is the max-force margin, not used here)
+  }
+}
+
+// max over s of a concave function g on ℝ by ternary search on a bracket grown until g falls
+// below g(0) at both ends (the maximum then lies inside it).
+template <typename Fn>
+double MaximiseConcave1d(const Fn& g, double* s_best) {
+  double lo = -1.0, hi = 1.0;
+  const double g0 = g(0.0);
+  while (g(lo) >= g0 && lo > -1e12) lo *= 2.0;
+  while (g(hi) >= g0 && hi < 1e12) hi *= 2.0;
+  for (int k = 0; k < 400; ++k) {
+    const double a = lo + (hi - lo) / 3.0, b = hi - (hi - lo) / 3.0;
+    if (g(a) < g(b)) lo = a; else hi = b;
+  }
+  *s_best = 0.5 * (lo + hi);
+  return g(*s_best);
+}
+
+// Without d_max, one internal-force direction (dim E = 1): the PCR is unbounded iff the homogeneous
+// margins along +e or −e are all positive, otherwise it is the maximum of a concave function of one
+// variable, found by brute-force ternary search. The recession test must prove the bounded cases
+// bounded (no cap) and agree with the search; the certified bound must bound it.
+TEST(Pcr, WithoutMaxForceAgreesWithOneDimensionalSearch) {
+  int bounded = 0, unbounded = 0, optimal = 0;
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    RandomGraspSpec spec;
+    spec.nc = 3 + seed % 3;
+    spec.nq = 6 + seed % 5;
+    spec.nz = 1;
+    spec.wrench = seed % 2 == 0;
+    spec.min_force = seed % 3 == 0 ? 1.0 : 0.0;
+    RobustnessModel m = RandomGrasp(seed, spec);
+    m.limit_force_magnitude = false;
+    const Reference ref = BuildReference(m);
+    if (ref.E.cols() != 1) continue;
+    const Eigen::VectorXd e = ref.E.col(0);
+    // Normal-force and friction margins only (entries 3i, 3i+1 of WorldMargins).
+    auto margins = [&](const Eigen::VectorXd& f, double fmin) {
+      const std::vector<double> all = WorldMargins(m.contacts, fmin, f);
+      double t = 1e300;
+      for (std::size_t i = 0; i < m.contacts.size(); ++i) t = std::min({t, all[3 * i], all[3 * i + 1]});
+      return t;
+    };
+    const double up = margins(e, 0.0), down = margins(-e, 0.0);
+    const PcrResult r = ComputePcr(m);
+    if (up > 1e-6 || down > 1e-6) {
+      ++unbounded;
+      EXPECT_EQ(r.status, PcrStatus::kUnbounded) << "seed " << seed;
+      continue;
+    }
+    if (up > -1e-6 || down > -1e-6) continue;  // too close to call for this reference
+    ++bounded;
+    double s_best = 0.0;
+    const double t_ref = MaximiseConcave1d(
+        [&](double sv) { return margins(ref.f0 + sv * e, m.min_force); }, &s_best);
+    ASSERT_TRUE(r.status == PcrStatus::kOptimal || r.status == PcrStatus::kNoFeasibleForce)
+        << "seed " << seed << " " << PcrStatusName(r.status) << " gap " << r.gap << " dual "
+        << r.dual_residual << " socp " << SocpStatusName(r.solver_status);
+    if (r.status == PcrStatus::kOptimal) ++optimal;
+    const double scale = std::max(1.0, std::abs(t_ref));
+    EXPECT_NEAR(r.min_margin, t_ref, 1e-7 * scale) << "seed " << seed;
+    EXPECT_GE(r.dual_bound, t_ref - 1e-9 * scale) << "seed " << seed;
+    EXPECT_LE(r.gap, PcrOptions().optimality_tolerance * scale) << "seed " << seed;
+  }
+  // Random single directions rarely leave every contact pushed, so these bounded cases have t* ≤ 0
+  // (compared all the same); BoundedWithoutMaxForceMatchesOneDimensionalSearch has t* > 0.
+  EXPECT_GE(bounded, 20);
+  RecordProperty("unbounded", unbounded);
+  RecordProperty("optimal", optimal);
+}
+
+// Two opposed contacts squeezed by one synergy, a third contact outside it, no d_max: along the
+// squeeze the third contact's margins stay constant and the others grow, so the recession optimum
+// is exactly 0 and boundedness cannot be decided. The status says so (`capped`), and the value is
+// a lower bound: here the supremum, the third contact's smaller margin at f₀, is reached.
+// Contacts 1 and 2 opposed on the x axis, contact 3 on the y axis; joint i moves contact i along its
+// normal; one synergy `synergy`; an external force presses the object onto contact 3; no d_max.
+RobustnessModel OpposedPairModel(const Eigen::Vector3d& synergy) {
+  RobustnessModel m;
+  const Eigen::Vector3d p[3] = {{0.05, 0, 0}, {-0.05, 0, 0}, {0, 0.05, 0}};
+  for (int i = 0; i < 3; ++i) {
+    Contact c;
+    c.p_WC = p[i];
+    c.n_WC = -p[i].normalized();
+    c.friction = 0.5;
+    c.max_force = 10.0;
+    m.contacts.push_back(c);
+  }
+  m.reference_point.setZero();
+  m.torque_scale = 0.05;
+  m.hand_jacobian = Eigen::MatrixXd::Zero(9, 3);  // joint i moves contact i along its normal
+  for (int i = 0; i < 3; ++i) m.hand_jacobian.block<3, 1>(3 * i, i) = 0.01 * m.contacts[i].n_WC;
+  m.joint_stiffness = Eigen::MatrixXd::Identity(3, 3);
+  m.synergies = synergy;
+  m.min_force = 0.1;
+  m.external_wrench << 0.0, 5.0, 0.0, 0.0, 0.0, 0.0;  // presses the object onto contact 3
+  m.limit_force_magnitude = false;
+  return m;
+}
+
+TEST(Pcr, UndecidedRecessionIsCappedNotSilentlyBounded) {
+  RobustnessModel m = OpposedPairModel(Eigen::Vector3d(1.0, 1.0, 0.0));
+  const Reference ref = BuildReference(m);
+  ASSERT_EQ(ref.E.cols(), 1);
+  EXPECT_LT(ref.E.col(0).segment<3>(6).norm(), 1e-12);  // contact 3 is outside the squeeze
+  const std::vector<double> d0 = WorldMargins(m.contacts, m.min_force, ref.f0);
+  const double t_sup = std::min(d0[6], d0[7]);
+  ASSERT_GT(t_sup, 0.0);
+  const PcrResult r = ComputePcr(m);
+  EXPECT_EQ(r.status, PcrStatus::kCapped) << PcrStatusName(r.status);
+  EXPECT_TRUE(std::isinf(r.dual_bound));
+  EXPECT_LE(r.min_margin, t_sup + 1e-9);
+  EXPECT_NEAR(r.min_margin, t_sup, 1e-6);
+  EXPECT_NEAR(r.value, r.min_margin / r.sigma_max_right_inverse, 1e-12 * r.value);
+  // With d_max the same grasp is bounded and certified.
+  m.limit_force_magnitude = true;
+  const PcrResult rb = ComputePcr(m);
+  EXPECT_EQ(rb.status, PcrStatus::kOptimal);
+  EXPECT_LE(rb.gap, PcrOptions().optimality_tolerance * 10.0);
+}
+
+// The same pair driven by joint 1 alone: the internal force squeezes 1 and 2 and shears contact 3, so
+// some margin falls along both ±e: bounded, which the recession test must certify (no cap, gap within
+// tolerance), and t* (here < 0: the sideways load exceeds friction at 1 and 2) equals a brute-force
+// 1-D search.
+TEST(Pcr, BoundedWithoutMaxForceMatchesOneDimensionalSearch) {
+  RobustnessModel m = OpposedPairModel(Eigen::Vector3d(1.0, 0.0, 0.0));
+  m.min_force = 0.0;
+  const Reference ref = BuildReference(m);
+  ASSERT_EQ(ref.E.cols(), 1);
+  const Eigen::VectorXd e = ref.E.col(0);
+  auto margins = [&](const Eigen::VectorXd& f, double fmin) {
+    const std::vector<double> all = WorldMargins(m.contacts, fmin, f);
+    double t = 1e300;
+    for (std::size_t i = 0; i < m.contacts.size(); ++i) t = std::min({t, all[3 * i], all[3 * i + 1]});
+    return t;
+  };
+  ASSERT_LT(margins(e, 0.0), -1e-3);
+  ASSERT_LT(margins(-e, 0.0), -1e-3);
+  double s_best = 0.0;
+  const double t_ref =
+      MaximiseConcave1d([&](double sv) { return margins(ref.f0 + sv * e, m.min_force); }, &s_best);
+  const PcrResult r = ComputePcr(m);
+  ASSERT_EQ(r.status, t_ref > 0.0 ? PcrStatus::kOptimal : PcrStatus::kNoFeasibleForce)
+      << PcrStatusName(r.status) << " gap " << r.gap << " t_ref " << t_ref;
+  EXPECT_LE(r.gap, PcrOptions().optimality_tolerance * 10.0);
+  EXPECT_NEAR(r.min_margin, t_ref, 1e-7 * std::max(1.0, t_ref));
+  EXPECT_GE(r.dual_bound, t_ref - 1e-9);
+}
+
+// A solve stopped early is not called optimal; its value is a lower bound and its certified bound
+// an upper bound of the analytic optimum.
+TEST(Pcr, EarlyStopIsSolverFailureWithValidBounds) {
+  const double mu = 0.5, fmax = 10.0, fmin = 1.0;
+  const RobustnessModel m = TripodModel(mu, fmax, fmin);
+  const double c = mu / std::sqrt(1 + mu * mu);
+  const double t = c * fmax / (1 + c);
+  PcrOptions o;
+  o.socp.max_newton_steps = 4;
+  const PcrResult r = ComputePcr(m, o);
+  EXPECT_EQ(r.status, PcrStatus::kSolverFailure);
+  EXPECT_EQ(r.solver_status, SocpStatus::kIterationLimit);
+  EXPECT_LE(r.min_margin, t + 1e-12);
+  EXPECT_GE(r.dual_bound, t - 1e-12);
+  EXPECT_GT(r.gap, o.optimality_tolerance * fmax);
+  EXPECT_NEAR(r.value, std::max(0.0, r.min_margin) / r.sigma_max_right_inverse, 1e-12);
+  // The full solve: certified within the tolerance, bounds on both sides of the analytic optimum.
+  const PcrResult full = ComputePcr(m);
+  ASSERT_EQ(full.status, PcrStatus::kOptimal);
+  EXPECT_LE(full.min_margin, t + 1e-12);
+  EXPECT_GE(full.dual_bound, t - 1e-12);
+  EXPECT_LE(full.gap, o.optimality_tolerance * fmax);
+}
+
 // Rotating and translating everything (contacts, Jacobian rows, stiffness, wrench, reference point)
 // and permuting contacts leaves the PCR unchanged; scaling all forces scales it.
 TEST(Pcr, InvariantUnderRigidMotionPermutationAndScalesWithForces) {
@@ -435,7 +635,10 @@ TEST(Pcr, BicchiCostIsMinimised) {
     const RobustnessModel m = RandomGrasp(seed, spec);
     const PcrResult r = ComputePcr(m, opt);
     if (r.status != PcrStatus::kOptimal) {
-      EXPECT_EQ(r.status, PcrStatus::kNoFeasibleForce);
+      EXPECT_EQ(r.status, PcrStatus::kNoFeasibleForce)
+          << "seed " << seed << " " << PcrStatusName(r.status) << " gap " << r.gap << " primal "
+          << r.primal_residual << " dual " << r.dual_residual << " socp "
+          << SocpStatusName(r.solver_status) << " t " << r.min_margin;
       EXPECT_EQ(r.value, 0.0);
       continue;
     }
@@ -486,6 +689,25 @@ TEST(Pcr, RejectsBadInput) {
   EXPECT_THROW(ComputePcr(bad), InputError);
   EXPECT_THROW(ParsePcrMethod("fast"), InputError);
   EXPECT_THROW(ComputeCombinationPcr(m, {ContactState::kSticking}), InputError);
+  // The certification options, each named in its message.
+  const std::vector<std::pair<std::function<void(PcrOptions*)>, std::string>> bad_options = {
+      {[](PcrOptions* o) { o->optimality_tolerance = 0.0; }, "optimality_tolerance"},
+      {[](PcrOptions* o) { o->optimality_tolerance = 1.0; }, "optimality_tolerance"},
+      {[](PcrOptions* o) { o->recession_tolerance = -1e-9; }, "recession_tolerance"},
+      {[](PcrOptions* o) { o->capped_radius = 0.0; }, "capped_radius"},
+      {[](PcrOptions* o) { o->capped_radius = std::numeric_limits<double>::infinity(); },
+       "capped_radius"},
+  };
+  for (const auto& [edit, field] : bad_options) {
+    PcrOptions o;
+    edit(&o);
+    try {
+      ComputePcr(m, o);
+      ADD_FAILURE() << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 // ---- PGR -----------------------------------------------------------------------------------------

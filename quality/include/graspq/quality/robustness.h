@@ -92,24 +92,49 @@ struct PcrOptions {
   SocpOptions socp;
   /// A min margin t* ≤ feasibility_tolerance · force scale counts as "no feasible force".
   double feasibility_tolerance = 1e-9;
+  /// Exact method: `optimal` / `no_feasible_force` need the certified gap (dual_bound − t*) and the
+  /// primal residual ≤ optimality_tolerance · F and the dual residual ‖c + Aᵀζ‖∞ ≤ optimality_tolerance
+  /// (F = the force scale; docs/robustness.md "Status"); otherwise `solver_failure`. The default
+  /// matches the interior point certificate's accuracy (~1e-6 relative, see docs).
+  double optimality_tolerance = 1e-5;
+  /// Without d_max: the recession test calls the margins unbounded when a unit direction of E raises
+  /// every margin by more than recession_tolerance · (the largest margin rate on the unit ball), and
+  /// bounded when its certified bound is below minus that.
+  double recession_tolerance = 1e-9;
+  /// Without d_max, when the recession test is inconclusive: the optimum is searched in ‖y‖ ≤
+  /// capped_radius · F and reported as a lower bound with status `capped`.
+  double capped_radius = 1e6;
   /// A combination's G_c counts as rank 6 iff σ_6(G_c) > grasp_rank_tolerance · σ_1(G) (G of all
   /// contacts sticking; a fixed reference keeps the PGR's rank lattice monotone).
   double grasp_rank_tolerance = 1e-6;
 
-  /// Throws InputError on bicchi_k ≤ 0, bad internal-force or SOCP options.
+  /// Throws InputError on bicchi_k ≤ 0, tolerances outside their ranges, capped_radius ≤ 0, bad
+  /// internal-force or SOCP options.
   void Validate() const;
 };
 
 /// Outcome of a PCR evaluation.
 enum class PcrStatus {
-  kOptimal,          ///< A strictly feasible force exists; value > 0.
-  kNoFeasibleForce,  ///< max_y min_k d_k ≤ 0: no controllable force meets every constraint; value 0.
-  kRankDeficient,    ///< rank(G_c) < 6: the contacts cannot resist every wrench; value 0.
-  kUnbounded,        ///< Only with limit_force_magnitude = false: the margins grow without bound.
-  kSolverFailure,    ///< The interior point method did not reach its tolerance (value is a lower bound).
+  /// A strictly feasible force exists; value > 0, certified: gap and residuals within
+  /// PcrOptions::optimality_tolerance.
+  kOptimal,
+  /// max_y min_k d_k ≤ feasibility_tolerance · F (certified like kOptimal): no controllable force
+  /// meets every constraint; value 0.
+  kNoFeasibleForce,
+  kRankDeficient,  ///< rank(G_c) < 6: the contacts cannot resist every wrench; value 0.
+  /// Only with limit_force_magnitude = false: a direction of E raises every margin (certified by the
+  /// margins recomputed along it); value +inf, force_world is that direction.
+  kUnbounded,
+  /// The certificate does not meet the tolerances (or a solve failed): value is a lower bound (the
+  /// force reported achieves it), dual_bound an upper bound on t* when finite.
+  kSolverFailure,
+  /// Only with limit_force_magnitude = false: the recession test could neither prove the margins
+  /// bounded nor unbounded (the best direction's rate is within tolerance of 0). value is the optimum
+  /// within ‖y‖ ≤ capped_radius · F, a lower bound on the PCR (which may be larger or infinite).
+  kCapped,
 };
 
-/// "optimal", "no_feasible_force", "rank_deficient", "unbounded", "solver_failure".
+/// "optimal", "no_feasible_force", "rank_deficient", "unbounded", "solver_failure", "capped".
 const char* PcrStatusName(PcrStatus status);
 
 /// Which margin of eq. (15).
@@ -151,10 +176,15 @@ struct PcrResult {
   Eigen::VectorXd internal_force_world;
   std::vector<Margin> margins;  ///< Every margin at the optimum, contact by contact.
   std::vector<Margin> active;   ///< Margins within 1e-6·(force scale) of t*, smallest first.
-  /// Exact method: dual bound on t* from the interior point certificate [N] (valid when dual_residual
-  /// is ~0): for every y, min_k d_k ≤ dual_bound + residual terms.
+  /// Exact method: certified upper bound on t* [N] from the SOCP's dual certificate with its residual
+  /// terms bounded (docs/robustness.md "Status"): t* ≤ dual_bound. +inf when none could be derived
+  /// (unbounded, capped, or a residual too large to bound).
   double dual_bound = 0.0;
-  double dual_residual = 0.0;  ///< ‖c + Aᵀζ‖∞ of the (scaled) SOCP certificate.
+  double gap = 0.0;              ///< dual_bound − min_margin [N] (≥ 0 up to rounding).
+  double primal_residual = 0.0;  ///< Largest cone violation of the SOCP point, × F [N] (0 if feasible).
+  double dual_residual = 0.0;    ///< ‖c + Aᵀζ‖∞ of the (scaled) SOCP certificate [dimensionless].
+  /// How the main SOCP solve ended (kOptimal when no SOCP was needed, dim E = 0).
+  SocpStatus solver_status = SocpStatus::kOptimal;
   int newton_steps = 0;                 ///< SOCP (+ Bicchi) Newton steps.
   std::vector<ContactState> states;     ///< The combination evaluated (all sticking for ComputePcr).
 };

@@ -51,11 +51,14 @@ struct SocpOptions {
   void Validate() const;
 };
 
-/// How SolveSocp ended.
+/// How SolveSocp ended (SocpStatusName gives "optimal", "iteration_limit", "numerical_issue", "stalled").
 enum class SocpStatus {
   kOptimal,         ///< Gap below gap_tolerance.
   kIterationLimit,  ///< Newton budget exhausted; x is feasible, the certificate is the last one.
   kNumericalIssue,  ///< A Newton system could not be solved or the line search stalled; x is feasible.
+  /// θ/τ reached gap_tolerance, but the last centring ended in a line search that found no decrease
+  /// (λ² < 1e-4, taken as centred): the gap θ/τ is not proven, judge the point by its certificate.
+  kStalled,
 };
 
 /// Result of SolveSocp.
@@ -69,7 +72,11 @@ struct SocpResult {
   double gap = 0.0;             ///< Barrier gap θ/τ at the end.
   int newton_steps = 0;         ///< Newton steps taken.
   int centering_steps = 0;      ///< Outer (τ) iterations.
+  int stalled_line_searches = 0;  ///< Centrings that ended in a stalled line search (any τ).
 };
+
+/// "optimal", "iteration_limit", "numerical_issue", "stalled".
+const char* SocpStatusName(SocpStatus status);
 
 /// Solves `problem` from a strictly feasible `x0` (every cone strictly interior: u > ‖v‖).
 /// Throws InputError if the problem is inconsistent or x0 is not strictly feasible. The problem must be
