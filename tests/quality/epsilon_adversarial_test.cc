@@ -7,8 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "graspq/common/error.h"
 #include "graspq/quality/convex_hull.h"
@@ -274,6 +277,86 @@ TEST(EpsilonAdversarial, CertifiedInradiusOfMergedHullIsBelowTheExactOne) {
   const double bound = VertexOffsetBound(n, v, 2, 2);
   EXPECT_LE(bound, exact);
   EXPECT_GT(bound, exact * (1 - 1e-14));
+}
+
+
+// ---- qhull QH6271 "wide merge" (issue 11's seeded fuzz) -------------------------------------------
+// The family of tests/data/qhull_wide_merge_exact_cone.json: 3 contacts spread over 1e-3 … 4e2 m,
+// μ = 100, exact cones, force bounds over five orders of magnitude. qhull (with Q12) can still stop
+// with a QH6271 topology error while a support point is added: a known limitation, translated at the
+// boundary into an InternalError that carries the case. The contract checked here: every case gives a
+// consistent certified result or such an InternalError naming qhull with every hull point at 17
+// digits (a reproducer) — never another exception type, a crash, or lower > upper.
+Grasp WideMergeFamilyGrasp(std::mt19937& rng) {
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double spread[3] = {1e-3, 1e2, 4e2};
+  Grasp g;
+  for (int i = 0; i < 3; ++i) {
+    Contact c;
+    c.p_WC = spread[i] * (Eigen::Vector3d(1.0, 0.1, 1.2) + 0.3 * testing::RandomUnit(rng));
+    c.n_WC = testing::RandomUnit(rng);
+    c.friction = 100.0;
+    c.max_force = std::pow(10.0, -0.2 + 4.6 * uni(rng));  // 0.6 … 2.5e4 N
+    g.contacts.push_back(c);
+  }
+  g.cone.model = ConeModel::kExact;
+  return g;
+}
+
+void ExpectQhullReproducer(const InternalError& e, const std::string& what) {
+  const std::string m = e.what();
+  EXPECT_NE(m.find("qhull failed"), std::string::npos) << what << ": " << m;
+  EXPECT_NE(m.find("points in 6-D"), std::string::npos) << what << ": " << m;
+}
+
+TEST(EpsilonAdversarial, QhullWideMergeFamilyIsCertifiedOrReportedWithTheCase) {
+  std::mt19937 rng(6271);
+  int failures = 0, results = 0;
+  for (int k = 0; k < 4; ++k) {  // GWS_F of these costs ~0.3 s CPU each: keep the count small
+    const Grasp g = WideMergeFamilyGrasp(rng);
+    for (WrenchSpace space : {WrenchSpace::kF}) {
+      const std::string what = "case " + std::to_string(k) + " " + ToString(space);
+      try {
+        ExpectConsistent(ComputeEpsilon(g, space), what);
+        ++results;
+      } catch (const InternalError& e) {
+        ExpectQhullReproducer(e, what);
+        ++failures;
+      }
+    }
+  }
+  EXPECT_GT(results, 0);
+  RecordProperty("qhull_failures", failures);
+}
+
+// The fixture itself (found by the fuzz; rank_cli_test uses it as its real numerical failure). This
+// pins today's behaviour: if the library learns to handle the case, this test fails and both it and
+// rank's failure-record test need another case that throws.
+TEST(EpsilonAdversarial, QhullWideMergeFixtureFailsWithAReproducer) {
+  std::ifstream in(std::string(GRASPQ_TEST_DATA_DIR) + "/qhull_wide_merge_exact_cone.json");
+  ASSERT_TRUE(in) << "tests/data/qhull_wide_merge_exact_cone.json";
+  const nlohmann::json j = nlohmann::json::parse(in);
+  Grasp g;
+  for (const auto& jc : j.at("contacts")) {
+    Contact c;
+    for (int k = 0; k < 3; ++k) {
+      c.p_WC[k] = jc.at("position")[k].get<double>();
+      c.n_WC[k] = jc.at("normal")[k].get<double>();
+    }
+    c.friction = jc.at("friction").get<double>();
+    c.max_force = jc.at("max_force").get<double>();
+    g.contacts.push_back(c);
+  }
+  g.cone.model = ConeModel::kExact;
+  ExpectConsistent(ComputeEpsilon(g, WrenchSpace::kS), "fixture S");
+  try {
+    const EpsilonResult r = ComputeEpsilon(g, WrenchSpace::kF);
+    ADD_FAILURE() << "qhull no longer fails on the fixture (status " << ToString(r.status)
+                  << "): replace it here and in rank_cli_test";
+  } catch (const InternalError& e) {
+    ExpectQhullReproducer(e, "fixture F");
+    EXPECT_NE(std::string(e.what()).find("QH6271"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
