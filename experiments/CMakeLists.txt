@@ -10,6 +10,7 @@ graspq_add_library(experiments
     src/link_contacts.cc
     src/object_spec.cc
     src/paper_study.cc
+    src/paper_observations.cc
     src/progress.cc
     src/resources.cc
     src/shard.cc

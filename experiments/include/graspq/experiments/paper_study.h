@@ -189,6 +189,9 @@ struct Observation {
   bool holds = false;
   /// The values the test looked at (and the worst case), as JSON text (an object or an array).
   std::string numbers_json;
+  /// The check's threshold: the relative tolerance of a comparison (kObservationTolerance), the zero level
+  /// (1e-9), or the number given to a vague word (kLittleChange, kMuchHigher, kSlightlyLower).
+  double threshold = 0.0;
 };
 
 /// A computation of the study that threw (a qhull or solver failure, an InternalError). Its value is NaN
@@ -235,7 +238,8 @@ inline constexpr double kMuchHigher = 1.5;
 /// "Slightly lower" with underactuation: Q_U ≥ kSlightlyLower·Q_F and PGR_U ≥ kSlightlyLower·PGR_F.
 inline constexpr double kSlightlyLower = 0.5;
 
-/// The paper's observations checked on `result` (docs/paper-study.md lists them): quality
+/// The paper's observations checked on `result` (docs/paper-study.md lists them), from a table with one
+/// row per observation (id, figures, statement, threshold, check function; paper_study.cc): quality
 /// non-decreasing in the number of contacts (Fig. 5, 6), zero with two contacts, little change from
 /// 4 to 5 contacts, much higher for the power grasp, non-decreasing in μ and f_max, PGR ≥ PCR,
 /// PGR > 0 where PCR = 0 with one synergy, non-decreasing in nz, and underactuated lower than, close
