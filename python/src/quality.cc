@@ -505,10 +505,12 @@ void BindQuality(py::module_& m) {
         [robustness_args](py::object p, py::object n, py::object J, py::object mu, py::object fmax, py::object c,
                           py::object rho, py::object kq, py::object ks, py::object S, int nz, double fmin,
                           py::object w, bool lim, const std::string& method, double bicchi_k,
-                          std::int64_t max_evaluations, double time_limit, int threads) {
+                          std::int64_t max_evaluations, double time_limit, int threads,
+                          const std::string& pgr_method) {
           const quality::RobustnessModel model = robustness_args(p, n, J, mu, fmax, c, rho, kq, ks, S, nz, fmin, w, lim);
           quality::PgrOptions options;
           options.pcr = MakePcrOptions(method, bicchi_k);
+          options.method = quality::ParsePgrMethod(pgr_method, "pgr_method");
           options.max_evaluations = max_evaluations;
           options.time_limit_seconds = time_limit;
           options.threads = threads;
@@ -518,8 +520,11 @@ void BindQuality(py::module_& m) {
         },
         GRASPQ_ROBUST_KWARGS, py::arg("method") = "exact", py::arg("bicchi_k") = 0.001,
         py::arg("max_evaluations") = 0, py::arg("time_limit") = 0.0, py::arg("threads") = 1,
+        py::arg("pgr_method") = "graspq",
         (std::string("PGR (eq. (19)): best PCR over the 3^n contact-state combinations. Releases the GIL.") + kRobustDoc +
-         "\n    max_evaluations (0: no limit), time_limit [s] (0: none), threads: worker threads.").c_str());
+         "\n    max_evaluations (0: no limit), time_limit [s] (0: none), threads: worker threads."
+         "\n    pgr_method: 'graspq' (default) or 'syngrasp' (the SynGrasp toolbox's BruteForcePGR, reproduced;"
+         " docs/robustness.md 'PGR methods').").c_str());
 }
 
 }  // namespace graspq::python

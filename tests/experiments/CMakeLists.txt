@@ -14,3 +14,7 @@ graspq_add_test(experiments_tests
     shard_test.cc
     top_k_test.cc
   LIBS graspq::experiments nlohmann_json::nlohmann_json)
+if(GRASPQ_SANITIZE)
+  # The study under the SynGrasp set-up: nz = 1..3 instead of 1..6 (paper_study_test.cc).
+  target_compile_definitions(experiments_tests PRIVATE GRASPQ_TEST_SANITIZED=1)
+endif()

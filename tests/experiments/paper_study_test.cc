@@ -306,7 +306,13 @@ TEST(PaperStudySyngraspTest, SetUpIsTheScripts) {
 // grasps: the fingertip cases (α = 1; the reference data has no α = 0.5 case): Fig. 4's PGR of precision5 and
 // Fig. 5's of precision3 for nz = 1..6, and Fig. 4's PCR (the toolbox's all-sticking value, ~1e-12 = zero).
 TEST(PaperStudySyngraspTest, FigureFourAndFiveAreTheToolboxsNumbersForTheFingertipGrasps) {
+#ifdef GRASPQ_TEST_SANITIZED
+  const int nz_max = 3;  // ~10x slower under the sanitizers: the power grasp's 729 combinations per nz
+#else
+  const int nz_max = 6;
+#endif
   PaperStudyOptions o = SyngraspReferenceOptions();
+  o.max_synergies = nz_max;
   o.precision_alpha = 1.0;
   o.friction_grid = {0.8};
   o.max_force_grid = {30};
@@ -317,8 +323,8 @@ TEST(PaperStudySyngraspTest, FigureFourAndFiveAreTheToolboxsNumbersForTheFingert
   const PaperStudyResult r = RunPaperStudy(Hand(), PaperReferencePosture(), S, "santello", o);
   std::ifstream in5(GoldenPath("precision5_ftip")), in3(GoldenPath("precision3_ftip"));
   const nlohmann::json g5 = nlohmann::json::parse(in5), g3 = nlohmann::json::parse(in3);
-  ASSERT_EQ(r.fig4.size(), 6u);
-  for (int nz = 1; nz <= 6; ++nz) {
+  ASSERT_EQ(r.fig4.size(), static_cast<size_t>(nz_max));
+  for (int nz = 1; nz <= nz_max; ++nz) {
     const double pgr5 = g5["PGR_bruteforce"]["PGR"][nz - 1].get<double>();
     const RobustnessValue& v = r.fig4[static_cast<size_t>(nz - 1)].pgr;
     EXPECT_NEAR(v.value, pgr5, 2e-3 * pgr5) << nz;
@@ -356,14 +362,14 @@ TEST(PaperStudySyngraspTest, FigureFourAndFiveAreTheToolboxsNumbersForTheFingert
   for (const auto& ob : j["observations"]) {
     EXPECT_TRUE(ob.contains("syngrasp") && ob.contains("graspq")) << ob["id"];
   }
-  ASSERT_EQ(j["figures"]["fig4"].size(), 6u);
+  ASSERT_EQ(j["figures"]["fig4"].size(), static_cast<size_t>(nz_max));
   EXPECT_TRUE(j["figures"]["fig4"][1]["graspq"].is_object());
-  EXPECT_TRUE(j["figures"]["fig4"][5]["graspq"].is_null());  // graspq's run stopped at nz = 2
+  EXPECT_TRUE(j["figures"]["fig4"][2]["graspq"].is_null());  // graspq's run stopped at nz = 2
   EXPECT_EQ(j["figures"]["fig4"][0]["syngrasp"]["pgr"]["value"].get<double>(), r.fig4[0].pgr.value);
   EXPECT_EQ(j["per_setup"]["syngrasp"]["conventions"]["pgr_method"], "syngrasp");
   EXPECT_EQ(j["per_setup"]["graspq"]["conventions"]["pgr_method"], "graspq");
   const std::string csv = Fig4Csv(r) + Fig4Csv(rg, false);
-  EXPECT_EQ(ParseCsv(csv).size(), 1u + 6u + 2u);
+  EXPECT_EQ(ParseCsv(csv).size(), 1u + static_cast<size_t>(nz_max) + 2u);
   EXPECT_EQ(csv.rfind("setup,nz,", 0), 0u);
 }
 

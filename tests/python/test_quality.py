@@ -172,3 +172,22 @@ def test_non_contiguous_and_integer_arrays_are_accepted():
     assert a.value == b.value
     f_order = np.asfortranarray(p.astype(float))
     assert quality.epsilon(f_order, -f_order, friction=0.5).value == b.value
+
+
+def test_pgr_method_syngrasp_equals_cli(data_dir, cli):
+    """pgr_method='syngrasp' (the SynGrasp toolbox's BruteForcePGR, reproduced) gives the CLI's number."""
+    path = data_dir / "grasps" / "two_finger_realizable.json"
+    ref = json.loads(cli("score", "--pgr-method", "syngrasp", str(path)).stdout)["measures"]["PGR"]
+    assert ref["pgr_method"] == "syngrasp"
+    raw = json.loads(path.read_text())
+    g = graspq.Grasp.load(str(path))
+    mm = 1e-3
+    J = np.array(raw["hand_jacobian"]) * mm
+    kw = dict(friction=g.friction, max_force=g.max_force)
+    if "joint_stiffness" in raw:
+        kw["joint_stiffness"] = np.asarray(raw["joint_stiffness"], dtype=float) * mm
+    r = quality.pgr(g.positions, g.normals, J, pgr_method="syngrasp", **kw)
+    assert close(r.value, ref["value"])
+    assert r.best_combination == ref["best_combination"]
+    with pytest.raises(ValueError, match="pgr_method"):
+        quality.pgr(g.positions, g.normals, J, pgr_method="toolbox", **kw)
