@@ -15,3 +15,7 @@ graspq_add_bench(bench_kinematics SOURCES kinematics_bench.cc LIBS graspq::kinem
 graspq_add_bench(bench_planner SOURCES planner_bench.cc LIBS graspq::planner)
 graspq_add_bench(bench_robustness SOURCES robustness_bench.cc LIBS graspq::quality nlohmann_json::nlohmann_json)
 graspq_add_bench(bench_uncertainty SOURCES uncertainty_bench.cc LIBS graspq::quality)
+# `graspq dataset plan` vs a loop of `graspq plan` processes (runs the graspq binary).
+graspq_add_bench(bench_dataset SOURCES dataset_bench.cc LIBS graspq::dataset)
+target_compile_definitions(bench_dataset PRIVATE GRASPQ_CLI="$<TARGET_FILE:graspq_cli>")
+add_dependencies(bench_dataset graspq_cli)
