@@ -1,6 +1,7 @@
 // RAII handles and typed reads/writes over HDF5's C API (src/hdf5_handles.h).
 #include "hdf5_handles.h"
 
+#include <filesystem>
 #include <numeric>
 
 #include "graspq/common/error.h"
@@ -91,6 +92,8 @@ Handle CreateFile(const std::string& path) {
 
 Handle OpenFileReadOnly(const std::string& path) {
   Quiet();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file (corrupted or truncated?)");
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) throw InputError(path + ": cannot open the HDF5 file (corrupted or truncated?)");

@@ -92,6 +92,8 @@ TEST(DatasetJobFile, CorruptedFilesAreNamed) {
     const std::string error = ErrorOf(dir + name);
     EXPECT_EQ(error.rfind(dir + name + ":", 0), 0u) << error;
   }
+  EXPECT_EQ(ErrorOf(dir + "missing.h5"), dir + "missing.h5: no such file");
+  EXPECT_NE(ErrorOf(dir + "half.h5").find("corrupted or truncated"), std::string::npos);
 }
 
 }  // namespace
