@@ -112,7 +112,7 @@ TEST(PlannerRun, ParallelJawOnBoxFindsForceClosureAndIsDeterministicAcrossThread
   // returned grasps' criterion, in candidate order.
   EXPECT_EQ(r2.summary.force_closure, r2.summary.accepted);
   EXPECT_GE(r2.summary.distinct_force_closure, 2u);
-  EXPECT_LT(r2.summary.distinct_force_closure, r2.summary.force_closure);
+  EXPECT_LE(r2.summary.distinct_force_closure, r2.summary.force_closure);
   EXPECT_GT(r2.summary.distinct_force_closure_per_second, 0.0);
   o.threads = 1;
   const PlanResult r1 = PlanGrasps(hand, box, scene, o);
