@@ -54,6 +54,7 @@ if(NOT TARGET GLPK::glpk)
 endif()
 
 find_package(TinyGLTF REQUIRED)                    # TinyGLTF::TinyGLTF (Debian libtinygltf-dev; scene/ only)
+find_package(mujoco 2.2 REQUIRED CONFIG)           # mujoco::mujoco (Debian libmujoco-dev 2.2.2; simulation/ only)
 
 # OMPL 1.5.2 ships no imported target: wrap it once here.
 if(NOT TARGET graspq_ompl)
@@ -70,10 +71,11 @@ add_subdirectory(objects)
 add_subdirectory(planner)
 add_subdirectory(experiments)
 add_subdirectory(scene)
+add_subdirectory(simulation)
 
 add_library(graspq INTERFACE)
 add_library(graspq::graspq ALIAS graspq)
-target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq_scene)
+target_link_libraries(graspq INTERFACE graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq_scene graspq_simulation)
 set_target_properties(graspq PROPERTIES EXPORT_NAME graspq)
 
 add_subdirectory(apps)
@@ -92,7 +94,7 @@ endif()
 
 # ---- Install and package config: find_package(graspq) gives graspq::quality ... ----
 include(CMakePackageConfigHelpers)
-install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq_scene graspq graspq_ompl
+install(TARGETS graspq_common graspq_quality graspq_kinematics graspq_objects graspq_planner graspq_experiments graspq_scene graspq_simulation graspq graspq_ompl
         EXPORT graspqTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

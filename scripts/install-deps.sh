@@ -23,6 +23,7 @@ PACKAGES=(
   assimp-testmodels
   gnuplot-nox
   libtinygltf-dev
+  libmujoco-dev
   chromium libpng-dev
 
   pybind11-dev python3-dev python3-numpy python3-pytest

@@ -27,6 +27,7 @@ add_subdirectory(objects)
 add_subdirectory(planner)
 add_subdirectory(experiments)
 add_subdirectory(scene)
+add_subdirectory(simulation)
 add_subdirectory(apps)
 add_subdirectory(cmake_export)
 # Python package tests: only when the module is built (not in the sanitizer build).
