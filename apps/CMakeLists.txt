@@ -26,6 +26,7 @@ add_library(graspq_app STATIC
   commands/hand.cc
   commands/hand_options.cc
   commands/hand_init.cc
+  commands/hand_mjcf.cc
   commands/tool_frame.cc
   commands/study.cc
   commands/compare_actuation.cc
@@ -41,7 +42,7 @@ add_library(graspq_app STATIC
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)
-target_link_libraries(graspq_app PUBLIC graspq_app_io graspq::graspq graspq::experiments graspq::scene nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+target_link_libraries(graspq_app PUBLIC graspq_app_io graspq::graspq graspq::experiments graspq::scene graspq::simulation nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 graspq_warnings(graspq_app)
 
 add_executable(graspq_cli main.cc)

@@ -9,6 +9,7 @@
 
 #include "commands/command.h"
 #include "commands/hand_init.h"
+#include "commands/hand_mjcf.h"
 #include "commands/hand_options.h"
 #include "graspq/common/error.h"
 #include "graspq/kinematics/kinematics.h"
@@ -257,22 +258,6 @@ std::string InfoTable(const nlohmann::json& j) {
   return s.str();
 }
 
-// "a,b,c" -> numbers; errors name the option and the entry.
-std::vector<double> ParseList(const std::string& text, const std::string& option) {
-  std::vector<double> out;
-  int index = 0;
-  for (const std::string& item : SplitList(text, ',')) {
-    const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-    const std::string t = b == std::string::npos ? "" : item.substr(b, e - b + 1);
-    const std::optional<double> v = ParseFiniteNumber(t);
-    GRASPQ_THROW_UNLESS(v.has_value(), option, ": entry ", index, " '", t, "' is not a finite number");
-    out.push_back(*v);
-    ++index;
-  }
-  GRASPQ_THROW_UNLESS(!out.empty(), option, ": empty list");
-  return out;
-}
-
 Eigen::VectorXd ToVector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
@@ -304,22 +289,7 @@ nlohmann::json FkJson(const FkArgs& args) {
     q = kinematics::SynergyPosture(b, z);
     input = {{"synergy_basis", name}, {"z", Vec(z)}, {"q", Vec(q)}};
   }
-  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
-  if (!args.pose.empty()) {
-    const std::vector<double> p = ParseList(args.pose, "--pose");
-    GRASPQ_THROW_UNLESS(p.size() == 6 || p.size() == 7, "--pose: expected x,y,z,roll,pitch,yaw (6 values) or "
-                        "x,y,z,qw,qx,qy,qz (7 values), got ", p.size());
-    X_WH.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-    if (p.size() == 6) {
-      X_WH.linear() = (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
-                       Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX())).toRotationMatrix();
-    } else {
-      const Eigen::Quaterniond r(p[3], p[4], p[5], p[6]);
-      GRASPQ_THROW_UNLESS(r.norm() > 1e-12, "--pose: zero quaternion");
-      X_WH.linear() = r.normalized().toRotationMatrix();
-    }
-  }
+  const Eigen::Isometry3d X_WH = args.pose.empty() ? Eigen::Isometry3d::Identity() : ParseWristPose(args.pose, "--pose");
   const kinematics::LinkPoses X = kinematics::ForwardKinematics(m, X_WH, q);
   nlohmann::json links = nlohmann::json::array();
   for (size_t l = 0; l < m.links.size(); ++l) {
@@ -469,6 +439,7 @@ void RegisterHandCommand(CLI::App& app, CommandAction* selected) {
   });
 
   RegisterHandInitCommand(*hand, selected);
+  RegisterHandMjcfCommand(*hand, selected);
 
   auto fk_args = std::make_shared<FkArgs>();
   auto* fk = hand->add_subcommand("fk", "Link poses and fingertip positions at a posture; --points adds Jacobians");

@@ -5,6 +5,7 @@
 
 #include "graspq/common/error.h"
 #include "graspq/objects/mesh_io.h"
+#include "io/number_text.h"
 
 namespace graspq::app {
 
@@ -45,6 +46,39 @@ void CheckHandMeshes(const kinematics::HandModel& hand) {
       if (s.type == kinematics::ShapeType::kMesh) ReadShapeVertices(s);
     }
   }
+}
+
+std::vector<double> ParseList(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  int index = 0;
+  for (const std::string& item : SplitList(text, ',')) {
+    const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+    const std::string t = b == std::string::npos ? "" : item.substr(b, e - b + 1);
+    const std::optional<double> v = ParseFiniteNumber(t);
+    GRASPQ_THROW_UNLESS(v.has_value(), option, ": entry ", index, " '", t, "' is not a finite number");
+    out.push_back(*v);
+    ++index;
+  }
+  GRASPQ_THROW_UNLESS(!out.empty(), option, ": empty list");
+  return out;
+}
+
+Eigen::Isometry3d ParseWristPose(const std::string& text, const std::string& option) {
+  const std::vector<double> p = ParseList(text, option);
+  GRASPQ_THROW_UNLESS(p.size() == 6 || p.size() == 7, option, ": expected x,y,z,roll,pitch,yaw (6 values) or ",
+                      "x,y,z,qw,qx,qy,qz (7 values), got ", p.size());
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  X_WH.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  if (p.size() == 6) {
+    X_WH.linear() = (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+  } else {
+    const Eigen::Quaterniond r(p[3], p[4], p[5], p[6]);
+    GRASPQ_THROW_UNLESS(r.norm() > 1e-12, option, ": zero quaternion");
+    X_WH.linear() = r.normalized().toRotationMatrix();
+  }
+  return X_WH;
 }
 
 }  // namespace graspq::app

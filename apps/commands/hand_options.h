@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "graspq/kinematics/urdf_loader.h"
 
@@ -25,5 +26,13 @@ std::vector<Eigen::Vector3d> ReadShapeVertices(const kinematics::CollisionShape&
 /// Reads every mesh of the hand's collision elements once, so that a broken mesh is reported by the
 /// command that loads the hand (not later by the planner). Throws like ReadShapeVertices.
 void CheckHandMeshes(const kinematics::HandModel& hand);
+
+/// "a,b,c" -> finite numbers. Throws InputError naming `option` and the entry if one is not a finite
+/// number or the list is empty.
+std::vector<double> ParseList(const std::string& text, const std::string& option);
+
+/// A wrist pose X_WH from "x,y,z,roll,pitch,yaw" (R = Rz(yaw)·Ry(pitch)·Rx(roll)) or "x,y,z,qw,qx,qy,qz"
+/// (normalised) [m, rad]. Throws InputError naming `option` for another count or a zero quaternion.
+Eigen::Isometry3d ParseWristPose(const std::string& text, const std::string& option);
 
 }  // namespace graspq::app

@@ -20,7 +20,7 @@ using kinematics::Joint;
 using kinematics::JointType;
 using kinematics::ShapeType;
 
-// Shortest text that reads back to the same double (MuJoCo parses with strtod).
+// 17 significant digits: reads back to the same double (MuJoCo parses with strtod).
 std::string Num(double v) {
   std::ostringstream s;
   s.imbue(std::locale::classic());
