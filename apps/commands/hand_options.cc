@@ -55,7 +55,8 @@ std::vector<double> ParseList(const std::string& text, const std::string& option
     const size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
     const std::string t = b == std::string::npos ? "" : item.substr(b, e - b + 1);
     const std::optional<double> v = ParseFiniteNumber(t);
-    GRASPQ_THROW_UNLESS(v.has_value(), option, ": entry ", index, " '", t, "' is not a finite number");
+    GRASPQ_THROW_UNLESS(v.has_value(), option, ": entry ", index, " '", t,
+                        "' is not a finite number");
     out.push_back(*v);
     ++index;
   }
@@ -65,12 +66,14 @@ std::vector<double> ParseList(const std::string& text, const std::string& option
 
 Eigen::Isometry3d ParseWristPose(const std::string& text, const std::string& option) {
   const std::vector<double> p = ParseList(text, option);
-  GRASPQ_THROW_UNLESS(p.size() == 6 || p.size() == 7, option, ": expected x,y,z,roll,pitch,yaw (6 values) or ",
+  GRASPQ_THROW_UNLESS(p.size() == 6 || p.size() == 7, option,
+                      ": expected x,y,z,roll,pitch,yaw (6 values) or ",
                       "x,y,z,qw,qx,qy,qz (7 values), got ", p.size());
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
   X_WH.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
   if (p.size() == 6) {
-    X_WH.linear() = (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
+    X_WH.linear() = (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
                      Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX()))
                         .toRotationMatrix();
   } else {

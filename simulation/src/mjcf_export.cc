@@ -29,18 +29,31 @@ std::string Num(double v) {
   return s.str();
 }
 
-std::string Vec(const Eigen::Vector3d& v) { return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()); }
+std::string Vec(const Eigen::Vector3d& v) {
+  return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z());
+}
 
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -49,8 +62,8 @@ std::string Escape(const std::string& text) {
 // pos="..." quat="w x y z" of a pose.
 std::string PoseAttributes(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
-  return "pos=\"" + Vec(X.translation()) + "\" quat=\"" + Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) +
-         " " + Num(q.z()) + "\"";
+  return "pos=\"" + Vec(X.translation()) + "\" quat=\"" + Num(q.w()) + " " + Num(q.x()) + " " +
+         Num(q.y()) + " " + Num(q.z()) + "\"";
 }
 
 // Lines of the document with the element each one comes from.
@@ -77,17 +90,23 @@ class Exporter {
  public:
   Exporter(const HandModel& hand, const MjcfOptions& options) : hand_(hand), options_(options) {
     urdf_ = " (" + hand.urdf_path + ")";
-    sidecar_ = " (" + (hand.sidecar_path.empty() ? std::string("default actuators") : hand.sidecar_path) + ")";
+    sidecar_ = " (" +
+               (hand.sidecar_path.empty() ? std::string("default actuators") : hand.sidecar_path) +
+               ")";
   }
 
   MjcfDocument Run() {
-    w_.Line(0, "<mujoco model=\"" + Escape(hand_.name) + "\">", "hand '" + hand_.name + "'" + urdf_);
-    w_.Line(1, "<compiler angle=\"radian\" inertiafromgeom=\"auto\" fusestatic=\"false\" discardvisual=\"false\"/>");
-    w_.Line(1, "<option timestep=\"" + Num(options_.timestep) + "\" gravity=\"" + Vec(options_.gravity) + "\"/>");
+    w_.Line(0, "<mujoco model=\"" + Escape(hand_.name) + "\">",
+            "hand '" + hand_.name + "'" + urdf_);
+    w_.Line(1,
+            "<compiler angle=\"radian\" inertiafromgeom=\"auto\" fusestatic=\"false\" "
+            "discardvisual=\"false\"/>");
+    w_.Line(1, "<option timestep=\"" + Num(options_.timestep) + "\" gravity=\"" +
+                   Vec(options_.gravity) + "\"/>");
     w_.Line(1, "<default>");
     w_.Line(2, "<geom density=\"" + Num(options_.density) + "\"/>");
-    w_.Line(2, "<joint damping=\"" + Num(options_.joint_damping) + "\" armature=\"" + Num(options_.joint_armature) +
-                   "\"/>");
+    w_.Line(2, "<joint damping=\"" + Num(options_.joint_damping) + "\" armature=\"" +
+                   Num(options_.joint_armature) + "\"/>");
     w_.Line(1, "</default>");
     Assets();
     w_.Line(1, "<worldbody>");
@@ -101,7 +120,9 @@ class Exporter {
   }
 
  private:
-  static std::string MeshKey(const CollisionShape& s) { return s.mesh_file + "|" + Vec(s.mesh_scale); }
+  static std::string MeshKey(const CollisionShape& s) {
+    return s.mesh_file + "|" + Vec(s.mesh_scale);
+  }
 
   void Assets() {
     bool open = false;
@@ -112,15 +133,17 @@ class Exporter {
         const std::string name = "mesh_" + std::to_string(mesh_names_.size());
         mesh_names_[MeshKey(s)] = name;
         std::string vertex, face;
-        for (const Eigen::Vector3d& v : mesh.vertices) vertex += (vertex.empty() ? "" : " ") + Vec(v);
+        for (const Eigen::Vector3d& v : mesh.vertices)
+          vertex += (vertex.empty() ? "" : " ") + Vec(v);
         for (const auto& f : mesh.faces) {
-          face += (face.empty() ? "" : " ") + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " +
-                  std::to_string(f[2]);
+          face += (face.empty() ? "" : " ") + std::to_string(f[0]) + " " + std::to_string(f[1]) +
+                  " " + std::to_string(f[2]);
         }
         if (!open) w_.Line(1, "<asset>");
         open = true;
         w_.Line(2, "<mesh name=\"" + name + "\" vertex=\"" + vertex + "\" face=\"" + face + "\"/>",
-                "mesh '" + s.mesh_uri + "' (" + s.mesh_file + ", scale " + Vec(s.mesh_scale) + ") of " + s.source);
+                "mesh '" + s.mesh_uri + "' (" + s.mesh_file + ", scale " + Vec(s.mesh_scale) +
+                    ") of " + s.source);
       }
     }
     if (open) w_.Line(1, "</asset>");
@@ -129,27 +152,35 @@ class Exporter {
   void Geom(const std::string& link_name, size_t k, const CollisionShape& s, int depth) {
     std::string g = "<geom name=\"" + Escape(link_name + ":collision:" + std::to_string(k)) + "\" ";
     switch (s.type) {
-      case ShapeType::kBox: g += "type=\"box\" size=\"" + Vec(s.box_size / 2.0) + "\""; break;
+      case ShapeType::kBox:
+        g += "type=\"box\" size=\"" + Vec(s.box_size / 2.0) + "\"";
+        break;
       case ShapeType::kCylinder:
         g += "type=\"cylinder\" size=\"" + Num(s.radius) + " " + Num(s.length / 2.0) + "\"";
         break;
-      case ShapeType::kSphere: g += "type=\"sphere\" size=\"" + Num(s.radius) + "\""; break;
-      case ShapeType::kMesh: g += "type=\"mesh\" mesh=\"" + mesh_names_.at(MeshKey(s)) + "\""; break;
+      case ShapeType::kSphere:
+        g += "type=\"sphere\" size=\"" + Num(s.radius) + "\"";
+        break;
+      case ShapeType::kMesh:
+        g += "type=\"mesh\" mesh=\"" + mesh_names_.at(MeshKey(s)) + "\"";
+        break;
     }
     w_.Line(depth, g + " " + PoseAttributes(s.X_LG) + "/>",
-            "link '" + link_name + "' <collision> " + kinematics::ShapeTypeName(s.type) + " (" + s.source + ")");
+            "link '" + link_name + "' <collision> " + kinematics::ShapeTypeName(s.type) + " (" +
+                s.source + ")");
   }
 
   void JointElement(const Joint& j, int depth) {
     std::string e = "<joint name=\"" + Escape(j.name) + "\" type=\"" +
-                    (j.type == JointType::kPrismatic ? "slide" : "hinge") + "\" pos=\"0 0 0\" axis=\"" +
-                    Vec(j.axis_J) + "\" ref=\"0\"";
+                    (j.type == JointType::kPrismatic ? "slide" : "hinge") +
+                    "\" pos=\"0 0 0\" axis=\"" + Vec(j.axis_J) + "\" ref=\"0\"";
     if (j.type == JointType::kContinuous) {
       e += " limited=\"false\"";
     } else {
       e += " limited=\"true\" range=\"" + Num(j.lower) + " " + Num(j.upper) + "\"";
     }
-    w_.Line(depth, e + "/>", "joint '" + j.name + "' (" + kinematics::JointTypeName(j.type) + ")" + urdf_);
+    w_.Line(depth, e + "/>",
+            "joint '" + j.name + "' (" + kinematics::JointTypeName(j.type) + ")" + urdf_);
   }
 
   void Body(int l, int depth) {
@@ -165,17 +196,20 @@ class Exporter {
     if (link.collisions.empty()) {
       const std::string I = Num(options_.massless_link_inertia);
       w_.Line(depth + 1,
-              "<inertial pos=\"0 0 0\" mass=\"" + Num(options_.massless_link_mass) + "\" diaginertia=\"" + I + " " +
-                  I + " " + I + "\"/>",
+              "<inertial pos=\"0 0 0\" mass=\"" + Num(options_.massless_link_mass) +
+                  "\" diaginertia=\"" + I + " " + I + " " + I + "\"/>",
               "link '" + link.name + "' (no collision geometry: MjcfOptions::massless_link_mass)");
     }
-    for (size_t k = 0; k < link.collisions.size(); ++k) Geom(link.name, k, link.collisions[k], depth + 1);
-    for (int cj : link.child_joints) Body(hand_.joints[static_cast<size_t>(cj)].child_link, depth + 1);
+    for (size_t k = 0; k < link.collisions.size(); ++k)
+      Geom(link.name, k, link.collisions[k], depth + 1);
+    for (int cj : link.child_joints)
+      Body(hand_.joints[static_cast<size_t>(cj)].child_link, depth + 1);
     w_.Line(depth, "</body>");
   }
 
   void Excludes() {
-    const std::set<std::pair<int, int>> pairs(hand_.self_collision_pairs.begin(), hand_.self_collision_pairs.end());
+    const std::set<std::pair<int, int>> pairs(hand_.self_collision_pairs.begin(),
+                                              hand_.self_collision_pairs.end());
     const int nl = static_cast<int>(hand_.links.size());
     bool open = false;
     for (int a = 0; a < nl; ++a) {
@@ -194,13 +228,13 @@ class Exporter {
   }
 
   // θ_joint1 = a0 + a1·θ_joint2.
-  void Coupling(const std::string& name, const std::string& joint1, const std::string& joint2, double a0, double a1,
-                const std::string& origin) {
+  void Coupling(const std::string& name, const std::string& joint1, const std::string& joint2,
+                double a0, double a1, const std::string& origin) {
     if (!equality_open_) w_.Line(1, "<equality>");
     equality_open_ = true;
     w_.Line(2,
-            "<joint name=\"" + Escape(name) + "\" joint1=\"" + Escape(joint1) + "\" joint2=\"" + Escape(joint2) +
-                "\" polycoef=\"" + Num(a0) + " " + Num(a1) + " 0 0 0\"/>",
+            "<joint name=\"" + Escape(name) + "\" joint1=\"" + Escape(joint1) + "\" joint2=\"" +
+                Escape(joint2) + "\" polycoef=\"" + Num(a0) + " " + Num(a1) + " 0 0 0\"/>",
             origin);
   }
 
@@ -209,10 +243,11 @@ class Exporter {
       if (!j.is_mimic()) continue;
       const std::string& master = hand_.QName(j.q_index);
       Coupling("mimic:" + j.name, j.name, master, j.offset, j.multiplier,
-               "mimic joint '" + j.name + "' = " + Num(j.multiplier) + " * '" + master + "' + " + Num(j.offset) +
-                   urdf_);
+               "mimic joint '" + j.name + "' = " + Num(j.multiplier) + " * '" + master + "' + " +
+                   Num(j.offset) + urdf_);
     }
-    Eigen::VectorXd ref = options_.linkage_reference.size() == 0 ? hand_.open_posture : options_.linkage_reference;
+    Eigen::VectorXd ref =
+        options_.linkage_reference.size() == 0 ? hand_.open_posture : options_.linkage_reference;
     for (const kinematics::Actuator& a : hand_.actuators) {
       if (a.adaptive) continue;
       int lead = -1;
@@ -223,8 +258,10 @@ class Exporter {
           continue;
         }
         const double c = a.ratios[k] / a.ratios[lead];
-        Coupling("linkage:" + a.name + ":" + hand_.QName(k), hand_.QName(k), hand_.QName(lead), ref[k] - c * ref[lead],
-                 c, "rigid linkage of actuator '" + a.name + "': joint '" + hand_.QName(k) + "'" + sidecar_);
+        Coupling("linkage:" + a.name + ":" + hand_.QName(k), hand_.QName(k), hand_.QName(lead),
+                 ref[k] - c * ref[lead], c,
+                 "rigid linkage of actuator '" + a.name + "': joint '" + hand_.QName(k) + "'" +
+                     sidecar_);
       }
     }
     if (equality_open_) w_.Line(1, "</equality>");
@@ -233,7 +270,8 @@ class Exporter {
   static std::string Limits(double effort) {
     if (!std::isfinite(effort)) return " ctrllimited=\"false\" forcelimited=\"false\"";
     const std::string r = Num(-effort) + " " + Num(effort);
-    return " ctrllimited=\"true\" ctrlrange=\"" + r + "\" forcelimited=\"true\" forcerange=\"" + r + "\"";
+    return " ctrllimited=\"true\" ctrlrange=\"" + r + "\" forcelimited=\"true\" forcerange=\"" + r +
+           "\"";
   }
 
   void Actuation() {
@@ -244,11 +282,14 @@ class Exporter {
       if (a.ratios.squaredNorm() == 0.0) continue;
       if (!any_tendon) w_.Line(1, "<tendon>");
       any_tendon = true;
-      w_.Line(2, "<fixed name=\"" + Escape(a.name) + "\">", "tendon of actuator '" + a.name + "'" + sidecar_);
+      w_.Line(2, "<fixed name=\"" + Escape(a.name) + "\">",
+              "tendon of actuator '" + a.name + "'" + sidecar_);
       for (int k = 0; k < hand_.nq(); ++k) {
         if (a.ratios[k] == 0.0) continue;
         driven[static_cast<size_t>(k)] = true;
-        w_.Line(3, "<joint joint=\"" + Escape(hand_.QName(k)) + "\" coef=\"" + Num(scale * a.ratios[k]) + "\"/>",
+        w_.Line(3,
+                "<joint joint=\"" + Escape(hand_.QName(k)) + "\" coef=\"" +
+                    Num(scale * a.ratios[k]) + "\"/>",
                 "actuator '" + a.name + "' ratio of joint '" + hand_.QName(k) + "'" + sidecar_);
       }
       w_.Line(2, "</fixed>");
@@ -262,16 +303,18 @@ class Exporter {
     for (const kinematics::Actuator& a : hand_.actuators) {
       if (a.ratios.squaredNorm() == 0.0) continue;
       open_section();
-      w_.Line(2, "<motor name=\"" + Escape(a.name) + "\" tendon=\"" + Escape(a.name) + "\" gear=\"1\"" + Limits(a.effort) +
-                     "/>",
+      w_.Line(2,
+              "<motor name=\"" + Escape(a.name) + "\" tendon=\"" + Escape(a.name) +
+                  "\" gear=\"1\"" + Limits(a.effort) + "/>",
               "actuator '" + a.name + "'" + sidecar_);
     }
     for (int k = 0; k < hand_.nq(); ++k) {
       if (driven[static_cast<size_t>(k)]) continue;
       const Joint& j = hand_.joints[static_cast<size_t>(hand_.q_joints[static_cast<size_t>(k)])];
       open_section();
-      w_.Line(2, "<motor name=\"" + Escape("joint:" + j.name) + "\" joint=\"" + Escape(j.name) + "\" gear=\"1\"" +
-                     Limits(j.effort) + "/>",
+      w_.Line(2,
+              "<motor name=\"" + Escape("joint:" + j.name) + "\" joint=\"" + Escape(j.name) +
+                  "\" gear=\"1\"" + Limits(j.effort) + "/>",
               "joint '" + j.name + "' (driven by no actuator: its URDF effort)" + urdf_);
     }
     if (open) w_.Line(1, "</actuator>");
@@ -289,10 +332,12 @@ class Exporter {
 
 void MjcfOptions::Validate() const {
   auto positive = [](double v, const char* field) {
-    GRASPQ_THROW_UNLESS(std::isfinite(v) && v > 0.0, "MjcfOptions.", field, ": must be positive and finite, got ", v);
+    GRASPQ_THROW_UNLESS(std::isfinite(v) && v > 0.0, "MjcfOptions.", field,
+                        ": must be positive and finite, got ", v);
   };
   auto non_negative = [](double v, const char* field) {
-    GRASPQ_THROW_UNLESS(std::isfinite(v) && v >= 0.0, "MjcfOptions.", field, ": must be >= 0 and finite, got ", v);
+    GRASPQ_THROW_UNLESS(std::isfinite(v) && v >= 0.0, "MjcfOptions.", field,
+                        ": must be >= 0 and finite, got ", v);
   };
   positive(density, "density");
   positive(massless_link_mass, "massless_link_mass");
@@ -300,7 +345,8 @@ void MjcfOptions::Validate() const {
   positive(timestep, "timestep");
   non_negative(joint_damping, "joint_damping");
   non_negative(joint_armature, "joint_armature");
-  GRASPQ_THROW_UNLESS(gravity.allFinite(), "MjcfOptions.gravity: not finite: ", gravity.transpose());
+  GRASPQ_THROW_UNLESS(gravity.allFinite(),
+                      "MjcfOptions.gravity: not finite: ", gravity.transpose());
   GRASPQ_THROW_UNLESS(X_WH.matrix().allFinite(), "MjcfOptions.X_WH: not finite");
   GRASPQ_THROW_UNLESS(linkage_reference.allFinite(), "MjcfOptions.linkage_reference: not finite");
 }
@@ -312,9 +358,10 @@ std::string MjcfDocument::OriginOfLine(int line) const {
 
 MjcfDocument ExportMjcf(const kinematics::HandModel& hand, const MjcfOptions& options) {
   options.Validate();
-  GRASPQ_THROW_UNLESS(options.linkage_reference.size() == 0 || options.linkage_reference.size() == hand.nq(),
-                      "MjcfOptions.linkage_reference: expected ", hand.nq(), " values (hand '", hand.name,
-                      "'), got ", options.linkage_reference.size());
+  GRASPQ_THROW_UNLESS(
+      options.linkage_reference.size() == 0 || options.linkage_reference.size() == hand.nq(),
+      "MjcfOptions.linkage_reference: expected ", hand.nq(), " values (hand '", hand.name,
+      "'), got ", options.linkage_reference.size());
   return Exporter(hand, options).Run();
 }
 

@@ -13,12 +13,13 @@ InlineMesh ReadInlineMesh(const kinematics::CollisionShape& shape) {
   } catch (const InputError& e) {
     GRASPQ_THROW_UNLESS(false, shape.source, " <mesh filename='", shape.mesh_uri, "'>: ", e.what());
   }
-  GRASPQ_THROW_UNLESS(soup.points.size() >= 4, shape.source, " <mesh filename='", shape.mesh_uri, "'> (",
-                      shape.mesh_file, "): ", soup.points.size(),
+  GRASPQ_THROW_UNLESS(soup.points.size() >= 4, shape.source, " <mesh filename='", shape.mesh_uri,
+                      "'> (", shape.mesh_file, "): ", soup.points.size(),
                       " points; a MuJoCo mesh needs at least 4 points spanning a volume");
   InlineMesh mesh;
   mesh.vertices.reserve(soup.points.size());
-  for (const Eigen::Vector3d& p : soup.points) mesh.vertices.push_back(p.cwiseProduct(shape.mesh_scale));
+  for (const Eigen::Vector3d& p : soup.points)
+    mesh.vertices.push_back(p.cwiseProduct(shape.mesh_scale));
   const bool mirrored = shape.mesh_scale.prod() < 0.0;
   for (const std::vector<int>& poly : soup.polygons) {
     for (size_t k = 1; k + 1 < poly.size(); ++k) {

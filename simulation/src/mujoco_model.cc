@@ -36,10 +36,12 @@ void MjDataDeleter::operator()(mjData_* d) const { mj_deleteData(d); }
 
 MjModelPtr CompileMjcf(const MjcfDocument& doc) {
   const char* const kName = "graspq_hand.xml";
-  GRASPQ_DEMAND(doc.xml.size() < static_cast<size_t>(2'000'000'000), "MJCF text too large for MuJoCo's VFS");
+  GRASPQ_DEMAND(doc.xml.size() < static_cast<size_t>(2'000'000'000),
+                "MJCF text too large for MuJoCo's VFS");
   Vfs files;
   const int size = static_cast<int>(doc.xml.size());
-  GRASPQ_DEMAND(mj_makeEmptyFileVFS(files.vfs.get(), kName, size) == 0, "MuJoCo VFS: cannot add ", kName);
+  GRASPQ_DEMAND(mj_makeEmptyFileVFS(files.vfs.get(), kName, size) == 0, "MuJoCo VFS: cannot add ",
+                kName);
   const int index = mj_findFileVFS(files.vfs.get(), kName);
   GRASPQ_DEMAND(index >= 0, "MuJoCo VFS: ", kName, " not found after adding it");
   std::memcpy(files.vfs->filedata[index], doc.xml.data(), doc.xml.size());
@@ -49,10 +51,11 @@ MjModelPtr CompileMjcf(const MjcfDocument& doc) {
     const std::string message = error;
     const int line = ReportedLine(message);
     const std::string origin = doc.OriginOfLine(line);
-    GRASPQ_THROW_UNLESS(false, "MuJoCo ", mj_versionString(), " could not compile the MJCF of hand '", doc.hand_name,
-                        "': ", message,
-                        origin.empty() ? std::string()
-                                       : "; generated element at line " + std::to_string(line) + ": " + origin);
+    GRASPQ_THROW_UNLESS(
+        false, "MuJoCo ", mj_versionString(), " could not compile the MJCF of hand '",
+        doc.hand_name, "': ", message,
+        origin.empty() ? std::string()
+                       : "; generated element at line " + std::to_string(line) + ": " + origin);
   }
   return MjModelPtr(model);
 }

@@ -1,5 +1,5 @@
-// `graspq hand mjcf`: the written file loads in MuJoCo from disk with graspq's kinematics; bad models and
-// options exit 2 naming what is wrong and write nothing.
+// `graspq hand mjcf`: the written file loads in MuJoCo from disk with graspq's kinematics; bad
+// models and options exit 2 naming what is wrong and write nothing.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -14,10 +14,11 @@
 namespace {
 
 namespace fs = std::filesystem;
-using graspq::testing::RunCli;
 using graspq::test_support::ScratchDir;
+using graspq::testing::RunCli;
 
-const std::string kGripper = std::string(GRASPQ_DATA_DIR) + "/hands/graspq_gripper_2f_description/urdf/gripper_2f.urdf";
+const std::string kGripper =
+    std::string(GRASPQ_DATA_DIR) + "/hands/graspq_gripper_2f_description/urdf/gripper_2f.urdf";
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path);
@@ -28,31 +29,38 @@ std::string Slurp(const std::string& path) {
 
 TEST(HandMjcfCli, WritesAModelMujocoLoadsFromDiskWithGraspqKinematics) {
   const std::string out = ScratchDir() + "gripper_2f.xml";
-  const auto r = RunCli("hand mjcf '" + kGripper + "' --pose 0.1,0.2,0.3,0.4,-0.5,0.6 --out '" + out + "'");
+  const auto r =
+      RunCli("hand mjcf '" + kGripper + "' --pose 0.1,0.2,0.3,0.4,-0.5,0.6 --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   char error[1000] = "";
   mjModel* m = mj_loadXML(out.c_str(), nullptr, error, sizeof(error));
   ASSERT_NE(m, nullptr) << error;
   mjData* d = mj_makeData(m);
   const graspq::kinematics::HandModel hand = graspq::kinematics::LoadHand(kGripper);
-  Eigen::VectorXd q = (graspq::kinematics::LowerLimits(hand) + graspq::kinematics::UpperLimits(hand)) / 2;
+  Eigen::VectorXd q =
+      (graspq::kinematics::LowerLimits(hand) + graspq::kinematics::UpperLimits(hand)) / 2;
   const Eigen::VectorXd theta = graspq::kinematics::JointPositions(hand, q);
   for (size_t j = 0; j < hand.joints.size(); ++j) {
     if (hand.joints[j].movable()) {
-      d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, hand.joints[j].name.c_str())]] = theta[static_cast<Eigen::Index>(j)];
+      d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, hand.joints[j].name.c_str())]] =
+          theta[static_cast<Eigen::Index>(j)];
     }
   }
   mj_kinematics(m, d);
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
   X_WH.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
-  X_WH.linear() = (Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitY()) *
+  X_WH.linear() = (Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()))
                       .toRotationMatrix();
   const graspq::kinematics::LinkPoses X = graspq::kinematics::ForwardKinematics(hand, X_WH, q);
   for (size_t l = 0; l < hand.links.size(); ++l) {
     const int b = mj_name2id(m, mjOBJ_BODY, hand.links[l].name.c_str());
     ASSERT_GE(b, 0) << hand.links[l].name;
-    EXPECT_LT((Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]) - X[l].translation()).norm(), 1e-9);
+    EXPECT_LT((Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]) -
+               X[l].translation())
+                  .norm(),
+              1e-9);
   }
   mj_deleteData(d);
   mj_deleteModel(m);

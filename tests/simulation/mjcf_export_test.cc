@@ -1,13 +1,16 @@
-// ExportMjcf + CompileMjcf: every bundled hand loads in MuJoCo, and MuJoCo's kinematics (mj_kinematics,
-// an independent implementation) equal graspq's ForwardKinematics; mimic equalities, actuator
-// transmissions, geometry placement and compile errors naming the generated element.
+// ExportMjcf + CompileMjcf: every bundled hand loads in MuJoCo, and MuJoCo's kinematics
+// (mj_kinematics, an independent implementation) equal graspq's ForwardKinematics; mimic
+// equalities, actuator transmissions, geometry placement and compile errors naming the generated
+// element.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -48,7 +51,8 @@ Eigen::VectorXd RandomPosture(const HandModel& hand, std::mt19937* rng) {
 Eigen::Isometry3d RandomPose(std::mt19937* rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(n(*rng), n(*rng), n(*rng), n(*rng)).normalized().toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(n(*rng), n(*rng), n(*rng), n(*rng)).normalized().toRotationMatrix();
   X.translation() = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)) * 0.3;
   return X;
 }
@@ -59,11 +63,14 @@ int Id(const mjModel* m, mjtObj type, const std::string& name) {
   return id;
 }
 
-// Sets MuJoCo's qpos to graspq's full joint positions θ (every movable joint, mimic joints included).
-void SetJointPositions(const HandModel& hand, const mjModel* m, mjData* d, const Eigen::VectorXd& theta) {
+// Sets MuJoCo's qpos to graspq's full joint positions θ (every movable joint, mimic joints
+// included).
+void SetJointPositions(const HandModel& hand, const mjModel* m, mjData* d,
+                       const Eigen::VectorXd& theta) {
   for (size_t j = 0; j < hand.joints.size(); ++j) {
     if (!hand.joints[j].movable()) continue;
-    d->qpos[m->jnt_qposadr[Id(m, mjOBJ_JOINT, hand.joints[j].name)]] = theta[static_cast<Eigen::Index>(j)];
+    d->qpos[m->jnt_qposadr[Id(m, mjOBJ_JOINT, hand.joints[j].name)]] =
+        theta[static_cast<Eigen::Index>(j)];
   }
 }
 
@@ -80,14 +87,14 @@ class BundledHand : public ::testing::TestWithParam<std::string> {};
 
 TEST(MjcfExport, FindsEveryBundledHand) { EXPECT_GE(BundledHandUrdfs().size(), 6u); }
 
-// Body poses of mj_kinematics at 20 seeded postures within the limits (and seeded wrist poses) equal
-// graspq's ForwardKinematics to 1e-9 m and 1e-9 in every rotation-matrix entry.
-TEST_P(BundledHand, ForwardKinematicsEqualGraspq) {
-  const HandModel hand = kinematics::LoadHand(GetParam());
+// Body poses of mj_kinematics at 20 seeded postures within the limits (and seeded wrist poses)
+// equal graspq's ForwardKinematics to 1e-9 m and 1e-9 in every rotation-matrix entry.
+void ExpectForwardKinematicsEqual(const HandModel& hand) {
   std::mt19937 rng(1234);
   MjcfOptions options;
   MjModelPtr model;
   MjDataPtr data;
+  double max_dp = 0, max_dr = 0;
   for (int trial = 0; trial < 20; ++trial) {
     if (trial % 5 == 0) {  // 4 wrist poses (the first the identity) x 5 postures
       options.X_WH = trial == 0 ? Eigen::Isometry3d::Identity() : RandomPose(&rng);
@@ -102,18 +109,27 @@ TEST_P(BundledHand, ForwardKinematicsEqualGraspq) {
     for (size_t l = 0; l < hand.links.size(); ++l) {
       const int b = Id(model.get(), mjOBJ_BODY, hand.links[l].name);
       const Eigen::Isometry3d X = Pose(data->xpos + 3 * b, data->xmat + 9 * b);
-      EXPECT_LT((X.translation() - X_WL[l].translation()).cwiseAbs().maxCoeff(), 1e-9)
-          << hand.name << " link " << hand.links[l].name << " trial " << trial;
-      EXPECT_LT((X.linear() - X_WL[l].linear()).cwiseAbs().maxCoeff(), 1e-9)
-          << hand.name << " link " << hand.links[l].name << " trial " << trial;
+      const double dp = (X.translation() - X_WL[l].translation()).cwiseAbs().maxCoeff();
+      const double dr = (X.linear() - X_WL[l].linear()).cwiseAbs().maxCoeff();
+      EXPECT_LT(dp, 1e-9) << hand.name << " link " << hand.links[l].name << " trial " << trial;
+      EXPECT_LT(dr, 1e-9) << hand.name << " link " << hand.links[l].name << " trial " << trial;
+      max_dp = std::max(max_dp, dp);
+      max_dr = std::max(max_dr, dr);
     }
   }
+  // The measured agreement, in the XML report (--gtest_output=xml).
+  auto sci = [](double v) {
+    std::ostringstream o;
+    o << std::scientific << std::setprecision(2) << v;
+    return o.str();
+  };
+  ::testing::Test::RecordProperty("max_position_error_m", sci(max_dp));
+  ::testing::Test::RecordProperty("max_rotation_entry_error", sci(max_dr));
 }
 
-// Collision geoms sit where graspq puts them: primitives by pose and size; meshes by their vertices in
-// world (MuJoCo re-centres meshes and stores vertices as float: 1e-6 m).
-TEST_P(BundledHand, CollisionGeometryIsPlacedLikeGraspq) {
-  const HandModel hand = kinematics::LoadHand(GetParam());
+// Collision geoms sit where graspq puts them: primitives by pose and size; meshes by their vertices
+// in world (MuJoCo re-centres meshes and stores vertices as float: 1e-6 m).
+void ExpectGeometryPlaced(const HandModel& hand) {
   std::mt19937 rng(99);
   const Eigen::Isometry3d X_WH = RandomPose(&rng);
   MjcfOptions options;
@@ -128,7 +144,8 @@ TEST_P(BundledHand, CollisionGeometryIsPlacedLikeGraspq) {
   for (size_t l = 0; l < hand.links.size(); ++l) {
     for (size_t k = 0; k < hand.links[l].collisions.size(); ++k) {
       const kinematics::CollisionShape& s = hand.links[l].collisions[k];
-      const int g = Id(model.get(), mjOBJ_GEOM, hand.links[l].name + ":collision:" + std::to_string(k));
+      const int g =
+          Id(model.get(), mjOBJ_GEOM, hand.links[l].name + ":collision:" + std::to_string(k));
       ++geoms;
       const Eigen::Isometry3d X_WG = X_WL[l] * s.X_LG;
       const Eigen::Isometry3d X = Pose(data->geom_xpos + 3 * g, data->geom_xmat + 9 * g);
@@ -173,8 +190,7 @@ TEST_P(BundledHand, CollisionGeometryIsPlacedLikeGraspq) {
 // The mimic equality constraint is graspq's coupling: its residual (efc_pos) is 0 at graspq's θ(q),
 // equals a perturbation of the mimic joint, and MuJoCo's dynamics pull a perturbed mimic back onto
 // θ_mimic = multiplier·θ_master + offset.
-TEST_P(BundledHand, MimicJointsFollowTheirMaster) {
-  const HandModel hand = kinematics::LoadHand(GetParam());
+void ExpectMimicsFollow(const HandModel& hand) {
   MjcfOptions options;
   options.gravity.setZero();
   options.joint_damping = 0.01;
@@ -185,10 +201,13 @@ TEST_P(BundledHand, MimicJointsFollowTheirMaster) {
   for (const kinematics::Joint& j : hand.joints) mimics += j.is_mimic() ? 1 : 0;
   int linkages = 0;
   for (const kinematics::Actuator& a : hand.actuators) {
-    if (!a.adaptive) linkages += std::max(0, static_cast<int>((a.ratios.array() != 0.0).count()) - 1);
+    if (!a.adaptive)
+      linkages += std::max(0, static_cast<int>((a.ratios.array() != 0.0).count()) - 1);
   }
   ASSERT_EQ(model->neq, mimics + linkages);
-  if (mimics == 0) GTEST_SKIP() << hand.name << " has no mimic joint";
+  if (mimics == 0) {
+    GTEST_SKIP() << hand.name << " has no mimic joint";
+  }
   std::mt19937 rng(7);
   const Eigen::VectorXd q = RandomPosture(hand, &rng);
   const Eigen::VectorXd theta = kinematics::JointPositions(hand, q);
@@ -219,14 +238,26 @@ TEST_P(BundledHand, MimicJointsFollowTheirMaster) {
   for (const kinematics::Joint& j : hand.joints) {
     if (!j.is_mimic()) continue;
     const double mimic = data->qpos[model->jnt_qposadr[Id(model.get(), mjOBJ_JOINT, j.name)]];
-    const double master = data->qpos[model->jnt_qposadr[Id(model.get(), mjOBJ_JOINT, hand.QName(j.q_index))]];
-    EXPECT_LT(std::abs(mimic - (j.multiplier * master + j.offset)), 1e-4) << hand.name << " " << j.name;
+    const double master =
+        data->qpos[model->jnt_qposadr[Id(model.get(), mjOBJ_JOINT, hand.QName(j.q_index))]];
+    EXPECT_LT(std::abs(mimic - (j.multiplier * master + j.offset)), 1e-4)
+        << hand.name << " " << j.name;
   }
 }
 
+TEST_P(BundledHand, ForwardKinematicsEqualGraspq) {
+  ExpectForwardKinematicsEqual(kinematics::LoadHand(GetParam()));
+}
+TEST_P(BundledHand, CollisionGeometryIsPlacedLikeGraspq) {
+  ExpectGeometryPlaced(kinematics::LoadHand(GetParam()));
+}
+TEST_P(BundledHand, MimicJointsFollowTheirMaster) {
+  ExpectMimicsFollow(kinematics::LoadHand(GetParam()));
+}
+
 // Actuator transmissions: the joint torque per unit of control (actuator_moment) is the actuator's
-// ratios (adaptive) or ratios/|ratios|² (rigid linkage), graspq's statics' transmission; the control
-// and force ranges are ±effort.
+// ratios (adaptive) or ratios/|ratios|² (rigid linkage), graspq's statics' transmission; the
+// control and force ranges are ±effort.
 TEST_P(BundledHand, ActuatorsHaveTheSidecarTransmissionAndEfforts) {
   const HandModel hand = kinematics::LoadHand(GetParam());
   const MjModelPtr model = CompileMjcf(ExportMjcf(hand));
@@ -234,13 +265,15 @@ TEST_P(BundledHand, ActuatorsHaveTheSidecarTransmissionAndEfforts) {
   mj_forward(model.get(), data.get());
   for (const kinematics::Actuator& a : hand.actuators) {
     const int u = Id(model.get(), mjOBJ_ACTUATOR, a.name);
-    const Eigen::VectorXd t = a.adaptive ? a.ratios : Eigen::VectorXd(a.ratios / a.ratios.squaredNorm());
+    const Eigen::VectorXd t =
+        a.adaptive ? a.ratios : Eigen::VectorXd(a.ratios / a.ratios.squaredNorm());
     for (size_t j = 0; j < hand.joints.size(); ++j) {
       const kinematics::Joint& joint = hand.joints[j];
       if (!joint.movable()) continue;
       const int dof = model->jnt_dofadr[Id(model.get(), mjOBJ_JOINT, joint.name)];
       const double expected = joint.is_mimic() ? 0.0 : t[joint.q_index];
-      EXPECT_NEAR(data->actuator_moment[u * model->nv + dof], expected, 1e-15) << a.name << " " << joint.name;
+      EXPECT_NEAR(data->actuator_moment[u * model->nv + dof], expected, 1e-15)
+          << a.name << " " << joint.name;
     }
     if (std::isfinite(a.effort)) {
       EXPECT_EQ(model->actuator_ctrllimited[u], 1);
@@ -251,7 +284,8 @@ TEST_P(BundledHand, ActuatorsHaveTheSidecarTransmissionAndEfforts) {
       EXPECT_EQ(model->actuator_ctrllimited[u], 0);
     }
   }
-  // Self-collision: a contact is possible exactly for graspq's pairs (MuJoCo excludes by body pair).
+  // Self-collision: a contact is possible exactly for graspq's pairs (MuJoCo excludes by body
+  // pair).
   int excluded = 0;
   for (size_t a = 0; a < hand.links.size(); ++a) {
     for (size_t b = a + 1; b < hand.links.size(); ++b) {
@@ -272,8 +306,8 @@ std::string WriteUrdf(const std::string& name, const std::string& body) {
   return path;
 }
 
-// A model graspq accepts but MuJoCo rejects: a link called 'world' clashes with MuJoCo's world body.
-// The error names MuJoCo's complaint and the graspq element of the generated line.
+// A model graspq accepts but MuJoCo rejects: a link called 'world' clashes with MuJoCo's world
+// body. The error names MuJoCo's complaint and the graspq element of the generated line.
 TEST(MjcfExport, CompileErrorNamesTheGeneratedElement) {
   const std::string urdf = WriteUrdf("world_link.urdf", R"(
   <link name="palm"><collision><geometry><box size="0.1 0.1 0.02"/></geometry></collision></link>
@@ -324,7 +358,8 @@ TEST(MjcfExport, OptionsAreValidated) {
   EXPECT_NO_THROW(MjcfOptions{}.Validate());
 }
 
-// A rigid (non-adaptive) linkage over two joints becomes an equality coupling about the open posture.
+// A rigid (non-adaptive) linkage over two joints becomes an equality coupling about the open
+// posture.
 TEST(MjcfExport, RigidLinkageCouplesItsJoints) {
   const std::string dir = ScratchDir();
   const std::string urdf = WriteUrdf("linkage.urdf", R"(
@@ -337,13 +372,15 @@ TEST(MjcfExport, RigidLinkageCouplesItsJoints) {
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 )");
   std::ofstream(dir + "linkage.actuation.yaml")
-      << "format: graspq-actuation/1\nactuators:\n  - {name: m, ratios: {ja: 1, jb: 0.5}, effort: 2, adaptive: false}\n"
+      << "format: graspq-actuation/1\nactuators:\n  - {name: m, ratios: {ja: 1, jb: 0.5}, effort: "
+         "2, adaptive: false}\n"
       << "open_posture: {ja: 0.2, jb: 0.3}\n";
   const HandModel hand = kinematics::LoadHand(urdf);
   const MjModelPtr model = CompileMjcf(ExportMjcf(hand));
   ASSERT_EQ(model->neq, 1);
   const MjDataPtr data = MakeData(*model);
-  // On the linkage through the open posture (0.2, 0.3) with direction (1, 0.5): residual 0; off it, the offset.
+  // On the linkage through the open posture (0.2, 0.3) with direction (1, 0.5): residual 0; off it,
+  // the offset.
   data->qpos[0] = 0.2 + 0.4;
   data->qpos[1] = 0.3 + 0.2;
   mj_forward(model.get(), data.get());
@@ -354,6 +391,37 @@ TEST(MjcfExport, RigidLinkageCouplesItsJoints) {
   EXPECT_NEAR(data->efc_pos[0], 0.1, 1e-12);
   EXPECT_NEAR(data->actuator_moment[0], 1.0 / 1.25, 1e-15);
   EXPECT_NEAR(data->actuator_moment[1], 0.5 / 1.25, 1e-15);
+}
+
+// What the bundled hands lack: a continuous joint with a non-unit axis and rotated origins, a mimic
+// of a mimic (chain composed with offsets), a prismatic joint along a skew axis, a link without
+// geometry behind a fixed joint, and a mesh mirrored by a negative <mesh scale>.
+TEST(MjcfExport, ContinuousJointsMimicChainsAndMirroredMeshes) {
+  const std::string stl = std::string(GRASPQ_DATA_DIR) +
+                          "/hands/graspq_gripper_2f_description/meshes/collision/proximal.stl";
+  const std::string urdf = WriteUrdf("kitchen_sink.urdf", R"(
+  <link name="palm"><collision><geometry><box size="0.1 0.08 0.02"/></geometry></collision></link>
+  <link name="a"><collision><origin xyz="0.01 0 0" rpy="0.1 0.2 0.3"/><geometry><sphere radius="0.01"/></geometry></collision></link>
+  <link name="b"><collision><origin xyz="0 0 0.02" rpy="1.2 0 -0.4"/><geometry><cylinder radius="0.008" length="0.04"/></geometry></collision></link>
+  <link name="c"><collision><origin xyz="0.003 0 0.01" rpy="0 0.5 0"/><geometry><mesh filename=")" + stl +
+                                                          R"(" scale="0.001 -0.001 0.001"/></geometry></collision></link>
+  <link name="d"/>
+  <link name="e"><collision><geometry><box size="0.01 0.02 0.03"/></geometry></collision></link>
+  <joint name="spin" type="continuous"><parent link="palm"/><child link="a"/>
+    <origin xyz="0.02 -0.01 0.03" rpy="0.3 -0.2 0.9"/><axis xyz="0.3 0.4 0.5"/></joint>
+  <joint name="m1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0.02 0.01" rpy="0 0 0.5"/>
+    <axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/><mimic joint="spin" multiplier="0.5" offset="0.1"/></joint>
+  <joint name="m2" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0 0 0.04"/>
+    <axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/><mimic joint="m1" multiplier="-2" offset="0.05"/></joint>
+  <joint name="slide" type="prismatic"><parent link="palm"/><child link="d"/><origin xyz="-0.03 0 0" rpy="0.2 0.1 0"/>
+    <axis xyz="0 1 1"/><limit lower="-0.02" upper="0.05" effort="3" velocity="1"/></joint>
+  <joint name="weld" type="fixed"><parent link="d"/><child link="e"/><origin xyz="0 0 0.02" rpy="0 0.7 0"/></joint>
+)");
+  const HandModel hand = kinematics::LoadHand(urdf);
+  ASSERT_EQ(hand.nq(), 2);
+  ExpectForwardKinematicsEqual(hand);
+  ExpectGeometryPlaced(hand);
+  ExpectMimicsFollow(hand);
 }
 
 }  // namespace

@@ -1,34 +1,35 @@
 #pragma once
 /// \file
 /// MJCF (MuJoCo XML) export of a graspq hand: the text of a MuJoCo model whose kinematics are the
-/// HandModel's (docs/simulation.md lists what is and is not mapped). Pure text generation: no MuJoCo
-/// header or library here; mujoco_model.h compiles the text.
+/// HandModel's (docs/simulation.md lists what is and is not mapped). Pure text generation: no
+/// MuJoCo header or library here; mujoco_model.h compiles the text.
 ///
 /// Mapping (frames as in hand_model.h):
-///  - link L → <body name=L>, pos/quat = the parent joint's X_PJ (the root body: X_WH), so that MuJoCo's
-///    body frame is graspq's link frame at every posture; a body without collision geometry gets a small
-///    explicit <inertial> (MjcfOptions::massless_link_*), the others take their inertia from their geoms
-///    at MjcfOptions::density.
-///  - revolute / continuous / prismatic joint → <joint type=hinge|slide> at the body origin with axis_J,
-///    ref 0 (MuJoCo qpos = graspq θ), range = [lower, upper] (continuous: unlimited).
+///  - link L → <body name=L>, pos/quat = the parent joint's X_PJ (the root body: X_WH), so that
+///    MuJoCo's body frame is graspq's link frame at every posture; a body without collision
+///    geometry gets a small explicit <inertial> (MjcfOptions::massless_link_*), the others take
+///    their inertia from their geoms at MjcfOptions::density.
+///  - revolute / continuous / prismatic joint → <joint type=hinge|slide> at the body origin with
+///    axis_J, ref 0 (MuJoCo qpos = graspq θ), range = [lower, upper] (continuous: unlimited).
 ///  - URDF mimic joint → its own MuJoCo joint plus <equality><joint joint1=mimic joint2=master
-///    polycoef="offset multiplier 0 0 0"> with the master = its independent coordinate's joint and the
-///    chain-composed (multiplier, offset) of Joint (θ_mimic = multiplier·θ_master + offset).
+///    polycoef="offset multiplier 0 0 0"> with the master = its independent coordinate's joint and
+///    the chain-composed (multiplier, offset) of Joint (θ_mimic = multiplier·θ_master + offset).
 ///  - collision box / cylinder / sphere → MuJoCo primitives (half sizes); mesh → an inline <mesh
-///    vertex face> asset built from the file (objects/mesh_io.h: OBJ, STL, OFF, PLY, DAE; <mesh scale>
-///    applied, polygons fan-triangulated), so the MJCF is one self-contained file. MuJoCo collides the
-///    convex hull of a mesh. Visual elements are not exported.
+///    vertex face> asset built from the file (objects/mesh_io.h: OBJ, STL, OFF, PLY, DAE; <mesh
+///    scale> applied, polygons fan-triangulated), so the MJCF is one self-contained file. MuJoCo
+///    collides the convex hull of a mesh. Visual elements are not exported.
 ///  - adaptive actuator a → <tendon><fixed> with coef = ratios_a (joint torque τ = ratios·f, the
 ///    transmission graspq's statics use) and a <motor tendon> with ctrlrange = forcerange = ±effort
 ///    (unlimited if the effort is infinite); positive control · closing_sign closes.
-///  - non-adaptive (rigid linkage) actuator → tendon coef = ratios/|ratios|² (graspq's statics) and, if it
-///    drives several joints, <equality><joint> couplings q_k − ref_k = (r_k/r_l)(q_l − ref_l) to its
-///    first driven joint l about MjcfOptions::linkage_reference (default: the open posture).
+///  - non-adaptive (rigid linkage) actuator → tendon coef = ratios/|ratios|² (graspq's statics)
+///    and, if it drives several joints, <equality><joint> couplings q_k − ref_k = (r_k/r_l)(q_l − ref_l) to
+///    its first driven joint l about MjcfOptions::linkage_reference (default: the open posture).
 ///  - an independent joint no actuator drives → a <motor joint> with ±its URDF effort.
 ///  - self-collision: <contact><exclude> for every pair of geometry-carrying links that is not in
 ///    HandModel::self_collision_pairs (so MuJoCo collides exactly graspq's pairs).
-/// Not mapped: URDF inertials (HandModel does not keep them), joint effort limits of actuated joints
-/// and velocity limits (MuJoCo 2.2 has no per-joint force limit), joint stiffness Kq, synergy bases.
+/// Not mapped: URDF inertials (HandModel does not keep them), joint effort limits of actuated
+/// joints and velocity limits (MuJoCo 2.2 has no per-joint force limit), joint stiffness Kq,
+/// synergy bases.
 
 #include <string>
 #include <vector>
@@ -42,15 +43,17 @@ namespace graspq::simulation {
 
 /// How the hand is written.
 struct MjcfOptions {
-  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< Pose of the (welded) root body in world.
-  double density = 1000.0;         ///< Geom density for link inertia [kg/m³]; > 0.
+  /// Pose of the (welded) root body in world.
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  double density = 1000.0;              ///< Geom density for link inertia [kg/m³]; > 0.
   double massless_link_mass = 1e-3;     ///< Mass of a link without collision geometry [kg]; > 0.
   double massless_link_inertia = 1e-9;  ///< Its principal moments of inertia [kg·m²]; > 0.
-  double joint_damping = 0.0;      ///< Viscous damping of every joint [N·m·s/rad | N·s/m]; ≥ 0.
-  double joint_armature = 0.0;     ///< Armature (reflected rotor inertia) of every joint; ≥ 0.
-  double timestep = 0.002;         ///< <option timestep> [s]; > 0.
+  double joint_damping = 0.0;   ///< Viscous damping of every joint [N·m·s/rad | N·s/m]; ≥ 0.
+  double joint_armature = 0.0;  ///< Armature (reflected rotor inertia) of every joint; ≥ 0.
+  double timestep = 0.002;      ///< <option timestep> [s]; > 0.
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< <option gravity> in world [m/s²].
-  /// nq posture about which rigid-linkage (non-adaptive) couplings are written; empty = the open posture.
+  /// nq posture about which rigid-linkage (non-adaptive) couplings are written; empty = the open
+  /// posture.
   Eigen::VectorXd linkage_reference;
   /// Throws InputError naming the field if a value is out of range or not finite.
   void Validate() const;
@@ -69,8 +72,8 @@ struct MjcfDocument {
 };
 
 /// MJCF of `hand`. Reads the mesh files of mesh collision elements.
-/// \throws InputError if the options are invalid, a mesh file cannot be read (naming the URDF element),
-///         or a mesh has fewer than 4 points.
+/// \throws InputError if the options are invalid (or linkage_reference has not nq entries), a mesh
+///         file cannot be read (naming the URDF element), or a mesh has fewer than 4 points.
 MjcfDocument ExportMjcf(const kinematics::HandModel& hand, const MjcfOptions& options = {});
 
 }  // namespace graspq::simulation

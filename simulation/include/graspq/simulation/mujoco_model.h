@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Compiling generated MJCF with MuJoCo (2.2, Debian libmujoco-dev) into an owned mjModel. The MuJoCo
-/// headers stay in src/mujoco_model.cc; callers that step the model include <mujoco/mujoco.h> themselves.
+/// Compiling generated MJCF with MuJoCo (2.2, Debian libmujoco-dev) into an owned mjModel. The
+/// MuJoCo headers stay in src/mujoco_model.cc; callers that step the model include
+/// <mujoco/mujoco.h> themselves.
 
 #include <memory>
 #include <string>
@@ -24,10 +25,11 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel_, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData_, MjDataDeleter>;
 
-/// Compiles `doc.xml` with mj_loadXML from an in-memory virtual file system (nothing is written to disk).
-/// \throws InputError "MuJoCo could not compile the MJCF of hand 'H': <MuJoCo's message> [generated
-///         element at line N: <doc.OriginOfLine(N)>]" if MuJoCo rejects the model; the element is named
-///         whenever MuJoCo reports a line.
+/// Compiles `doc.xml` with mj_loadXML from an in-memory virtual file system (nothing is written to
+/// disk).
+/// \throws InputError "MuJoCo could not compile the MJCF of hand 'H': <MuJoCo's message>
+///         [; generated element at line N: <doc.OriginOfLine(N)>]" if MuJoCo rejects the model;
+///         the element is named whenever MuJoCo reports a line.
 MjModelPtr CompileMjcf(const MjcfDocument& doc);
 
 /// mj_makeData for `model` (never null: throws InternalError if MuJoCo cannot allocate).
