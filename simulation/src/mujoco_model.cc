@@ -14,7 +14,7 @@ namespace {
 // MuJoCo's compiler messages end with "Element name 'N', id I, line L" (parser) or
 // "Object name = N, id = I, line = L, column = C" (compiler): the generated line, if any.
 int ReportedLine(const std::string& message) {
-  static const std::regex kLine(R"(line\s*=?\s*(\d+))");
+  const std::regex kLine(R"(line\s*=?\s*(\d+))");
   std::smatch m;
   if (!std::regex_search(message, m, kLine)) return -1;
   return std::stoi(m[1].str());
