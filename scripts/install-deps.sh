@@ -25,6 +25,7 @@ PACKAGES=(
   libtinygltf-dev
   libhdf5-dev python3-h5py
   slurm-wlm munge
+  libmujoco-dev
   chromium libpng-dev
 
   pybind11-dev python3-dev python3-numpy python3-pytest
