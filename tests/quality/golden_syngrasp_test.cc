@@ -17,6 +17,7 @@
 #include "graspq/quality/grasp_matrix.h"
 #include "graspq/quality/internal_forces.h"
 #include "graspq/quality/robustness.h"
+#include "golden_json.h"
 #include "graspq/quality/stiffness.h"
 
 namespace graspq::quality {
@@ -24,22 +25,8 @@ namespace {
 
 using nlohmann::json;
 
-json Load(const std::string& name) {
-  const std::string path = std::string(GRASPQ_GOLDEN_DIR) + "/syngrasp/" + name + ".json";
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  return json::parse(in);
-}
-
-Eigen::MatrixXd Mat(const json& j) {
-  if (j.is_number()) return Eigen::MatrixXd::Constant(1, 1, j.get<double>());
-  const int r = static_cast<int>(j.size());
-  const int c = static_cast<int>(j[0].size());
-  Eigen::MatrixXd m(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int k = 0; k < c; ++k) m(i, k) = j[i][k].get<double>();
-  return m;
-}
+json Load(const std::string& name) { return testing::LoadGolden(name); }
+Eigen::MatrixXd Mat(const json& j) { return testing::GoldenMatrix(j); }
 
 double RelDiff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / std::max(1e-300, b.norm());

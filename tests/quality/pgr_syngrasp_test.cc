@@ -16,26 +16,15 @@
 #include "graspq/common/error.h"
 #include "graspq/quality/pgr_syngrasp.h"
 #include "graspq/quality/robustness.h"
+#include "golden_json.h"
 
 namespace graspq::quality {
 namespace {
 
 using nlohmann::json;
 
-json Load(const std::string& name) {
-  const std::string path = std::string(GRASPQ_GOLDEN_DIR) + "/syngrasp/" + name + ".json";
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  return json::parse(in);
-}
-
-Eigen::MatrixXd Mat(const json& j) {
-  if (j.is_number()) return Eigen::MatrixXd::Constant(1, 1, j.get<double>());
-  Eigen::MatrixXd m(static_cast<int>(j.size()), static_cast<int>(j[0].size()));
-  for (int i = 0; i < m.rows(); ++i)
-    for (int k = 0; k < m.cols(); ++k) m(i, k) = j[i][k].get<double>();
-  return m;
-}
+json Load(const std::string& name) { return testing::LoadGolden(name); }
+Eigen::MatrixXd Mat(const json& j) { return testing::GoldenMatrix(j); }
 
 // The toolbox's set-up in SI: μ = 0.8, f_min = 1 N, f_max = 30 N, Ks = I N/mm, Kq = I N·mm/rad, Santello S.
 // The normals and the reference point given here are deliberately not the toolbox's (the method re-makes
