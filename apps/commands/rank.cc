@@ -484,6 +484,9 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
                   "Where reproducer files of failed candidates go (default PREFIX.failures beside the output)");
   cmd->add_option("--window", a->window, "Candidates in flight at most (default 4 x threads, at least 8)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--test-fail-contacts", a->scoring.test_fail_contacts,
+                  "Fault injection for tests: contact sets with N contacts fail")
+      ->group("");  // hidden
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores; the output does not depend on it)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", a->quiet, "No progress bar, no summary on stderr");

@@ -56,6 +56,7 @@ void ScoreContactSet(const Candidate& c, const RankScoring& s, json* item) {
   if (s.force_bound == "normal") g.force_bound = quality::ForceBound::kNormal;
   if (s.force_bound == "magnitude") g.force_bound = quality::ForceBound::kMagnitude;
   g.cone.Validate();
+  InjectFailureIfContacts(s.test_fail_contacts, g.contacts.size());
   const quality::WrenchConventions conv = quality::ResolveConventions(g);
   (*item)["contacts"] = g.contacts.size();
   quality::EpsilonOptions eo;

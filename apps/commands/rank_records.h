@@ -34,6 +34,7 @@ struct RankScoring {
   double tolerance = -1.0;         ///< < 0: the default.
   int max_queries = 20000;
   RobustnessCliOptions robustness;
+  int test_fail_contacts = -1;  ///< Hidden fault injection (InjectFailureIfContacts) for the failure tests.
 };
 
 /// The record of a valid candidate: {"index", "id", "kind", "status", "contacts", "measures": {name:

@@ -209,6 +209,7 @@ const std::vector<std::string>& GraspFieldNames() {
                                                "actuator_transmission",
                                                "actuator_effort_limits",
                                                "actuator_structure",
+                                               "hand_angular_jacobian",
                                                "uncertainty"};
   return fields;
 }
@@ -291,7 +292,7 @@ void ReadForceLimits(const json& doc, const Reader& in, double L,
   const bool has_limits = doc.contains("joint_torque_limits");
   const bool has_efforts = doc.contains("actuator_effort_limits");
   for (const char* f : {"joint_torque_limits", "actuator_transmission", "actuator_effort_limits",
-                        "actuator_structure"}) {
+                        "actuator_structure", "hand_angular_jacobian"}) {
     if (doc.contains(f) && !has_j) in.Fail(f, "needs hand_jacobian (3·n_c x n_q)");
   }
   std::optional<quality::ForceLimitModel> model;
@@ -378,6 +379,14 @@ void ReadForceLimits(const json& doc, const Reader& in, double L,
   }
   s.effort_lower = -efforts;
   s.effort_upper = efforts;
+  if (doc.contains("hand_angular_jacobian")) {  // rad per unit joint coordinate: no length unit
+    const Eigen::MatrixXd W = in.Matrix(doc.at("hand_angular_jacobian"), "hand_angular_jacobian");
+    if (W.rows() != 3 * nc || W.cols() != nq) {
+      in.Fail("hand_angular_jacobian", "expected 3·n_c x n_q = ", 3 * nc, " x ", nq,
+              " (like hand_jacobian), got ", W.rows(), " x ", W.cols());
+    }
+    for (Eigen::Index i = 0; i < nc; ++i) s.angular_jacobians.push_back(W.middleRows(3 * i, 3));
+  }
   g.statics = std::move(s);
 }
 
@@ -541,6 +550,12 @@ nlohmann::json GraspToJson(const quality::Grasp& grasp) {
       doc["actuator_effort_limits"] = limits(s.effort_upper);
     }
     if (s.structure.cols() > 0) doc["actuator_structure"] = MatrixJson(s.structure);
+    if (!s.angular_jacobians.empty()) {
+      Eigen::MatrixXd W(3 * static_cast<Eigen::Index>(s.angular_jacobians.size()), s.joint_torque_limits.size());
+      for (std::size_t i = 0; i < s.angular_jacobians.size(); ++i)
+        W.middleRows(3 * static_cast<Eigen::Index>(i), 3) = s.angular_jacobians[i];
+      doc["hand_angular_jacobian"] = MatrixJson(W);
+    }
     for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {  // max_force is the cap under statics
       json& k = doc["contacts"][i];
       const bool capped = s.contact_caps.size() > 0 && std::isfinite(s.contact_caps[static_cast<Eigen::Index>(i)]);
@@ -585,6 +600,10 @@ nlohmann::json QualityResultToJson(const quality::EpsilonResult& r) {
             {"wrench_space", quality::ToString(r.space)},
             {"units", "N"}};
   if (!r.unbounded_contacts.empty()) j["unbounded_contacts"] = r.unbounded_contacts;
+  if (r.hull_rebuilds > 0) {  // qhull failed while growing the inner polytope (docs/measures.md)
+    j["hull_rebuilds"] = r.hull_rebuilds;
+    j["skipped_support_points"] = r.skipped_support_points;
+  }
   if (r.certificate) {
     j["certificate"] = VectorJson(*r.certificate);
     j["certificate_support"] = r.certificate_support;

@@ -137,8 +137,9 @@ json WorstCaseToJson(const quality::WorstCaseResult& r, const quality::WorstCase
             {"worst_sample", r.worst_sample},
             {"seed", options.seed},
             {"uncertainty", {{"position_m", positions}, {"normal_angle_rad", angles}}},
-            {"bound", "certified lower = nominal lower - support_shift (docs/measures.md, Quality under "
-                      "uncertainty); upper = min certified upper of the nominal and the sampled extreme grasps"}};
+            {"force_scale", r.force_scale},
+            {"bound", "certified lower = force_scale * (nominal lower - support_shift) (docs/measures.md, Quality "
+                      "under uncertainty); upper = min certified upper of the nominal and the sampled extreme grasps"}};
   if (r.object_pose.Active()) {
     json cp = json::array();
     json ca = json::array();

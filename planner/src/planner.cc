@@ -100,9 +100,6 @@ void PlannerOptions::Validate() const {
   preshape.Validate();
   closing.Validate();
   scoring.Validate();
-  GRASPQ_THROW_UNLESS(objective != Objective::kRobustQU || scoring.force_limits == quality::ForceLimitModel::kPaper,
-                      "objective robust_qu needs force limits paper (the worst-case bound does not cover statics "
-                      "yet)");
   refinement.Validate();
   approach.Validate();
 }

@@ -60,9 +60,6 @@ void ScoringOptions::Validate() const {
                           uncertainty_normal_angle < 1.5707963267948966,
                       "scoring.uncertainty_normal_angle must be in [0, pi/2) [rad], got ", uncertainty_normal_angle);
   uncertainty_object_pose.Validate();
-  GRASPQ_THROW_UNLESS(!report_uncertainty || force_limits == quality::ForceLimitModel::kPaper,
-                      "the worst case under contact uncertainty (robust_qu) needs force limits paper: statics is "
-                      "not covered by its bound yet");
   GRASPQ_THROW_UNLESS(std::isfinite(link_force_cap) && link_force_cap > 0,
                       "scoring.link_force_cap must be > 0 [N], got ", link_force_cap);
   cone.Validate();
@@ -138,6 +135,8 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
       caps[j] = fixed_link[static_cast<std::size_t>(j)] ? options.palm_max_force : options.link_force_cap;
     HandStaticsModel hs = BuildHandStatics(hand, jacobians, limits, caps);
     m.grasp.statics = std::move(hs.statics);
+    for (const HandContact& hc : contacts)  // the worst case under uncertainty moves points on their links
+      m.grasp.statics->angular_jacobians.emplace_back(kinematics::LinkAngularJacobian(hand, X, hc.link));
     m.actuator_effort_source = std::move(hs.effort_source);
     m.statics_transmission = hs.transmission;
   }
@@ -320,7 +319,8 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
   }
   v.score = v.epsilon->value;
   if (objective == Objective::kRobustQU) {
-    // Theorem 2 of docs/measures.md: every grasp of the uncertainty set has Q_U ≥ L − Δ.
+    // Theorem 2 of docs/measures.md: every grasp of the uncertainty set has Q_U ≥ L − Δ (σ·(L − Δ) under
+    // statics; a transmission's statics is not certifiable under uncertainty: score 0).
     // The object-pose uncertainty adds to every contact's angle; a sum at π/2 or above certifies nothing.
     std::vector<quality::ContactUncertainty> u = ContactUncertaintyOf(model, options);
     bool bounded = true;
@@ -329,8 +329,7 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
     if (bounded) {
       u = quality::CombineObjectPoseUncertainty(model.grasp.contacts, ws.conventions.reference_point, u,
                                                 options.uncertainty_object_pose);
-      const double shift = quality::SupportShiftBound(ws, model.grasp.contacts, u);
-      v.score = quality::CertifiedWorstCaseLower(v.epsilon->lower, shift);
+      v.score = quality::WorstCaseLowerBound(ws, model.grasp, u, v.epsilon->lower).value_or(0.0);
     }
     if (!(v.score > 0.0)) {
       v.score = 0.0;

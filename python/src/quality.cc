@@ -244,6 +244,9 @@ void BindResults(py::module_& q) {
       .def_readonly("support_queries", &quality::EpsilonResult::support_queries)
       .def_readonly("hull_vertices", &quality::EpsilonResult::hull_vertices)
       .def_readonly("hull_facets", &quality::EpsilonResult::hull_facets)
+      .def_readonly("hull_rebuilds", &quality::EpsilonResult::hull_rebuilds,
+                    "Times qhull failed while growing the inner polytope and it was rebuilt (bounds stay certified).")
+      .def_readonly("skipped_support_points", &quality::EpsilonResult::skipped_support_points)
       .def_readonly("seconds", &quality::EpsilonResult::seconds)
       .def_readonly("conventions", &quality::EpsilonResult::conventions)
       .def("to_dict", [](const quality::EpsilonResult& r) { return JsonToPython(app::QualityResultToJson(r)); },

@@ -80,6 +80,45 @@ double CertifiedUpper(double h, double rounding) {
   return bound > 0.0 ? bound * (1.0 + 8.0 * kEps) : bound;
 }
 
+// kRebuilt: s is in P, whose facets are all new (the heap must be refilled).
+enum class Growth { kAdded, kInside, kRebuilt, kSkipped };
+
+Eigen::MatrixXd Columns(const std::vector<Vector6d>& points, std::size_t count, const Vector6d* extra) {
+  Eigen::MatrixXd m(6, static_cast<Eigen::Index>(count + (extra ? 1 : 0)));
+  for (std::size_t i = 0; i < count; ++i) m.col(static_cast<Eigen::Index>(i)) = points[i];
+  if (extra) m.col(m.cols() - 1) = *extra;
+  return m;
+}
+
+// Adds the support point s to the inner polytope P = conv(points). The hull was built in one batch from
+// points[0, *batch) and has had points[*batch, end) added one at a time since. qhull can stop with a
+// topology error (QH6271, a "wide merge") while adding a point incrementally to a badly scaled hull; its
+// state is then unusable. P is then rebuilt in one batch with s (qhull processes the points in another
+// order); if that fails as well, the hull before s is rebuilt exactly as it was made (the same batch and
+// the same insertions: qhull is deterministic) and s is skipped. Either way P ⊆ GWS and its facets are
+// those of a hull qhull completed, so the certified bounds keep their meaning (docs/measures.md,
+// "Certification of the bounds").
+Growth Grow(const std::vector<Vector6d>& points, const Vector6d& s, std::size_t* batch, IncrementalHull* hull,
+            EpsilonResult* result) {
+  try {
+    return hull->AddPoint(s) ? Growth::kAdded : Growth::kInside;
+  } catch (const InternalError&) {
+    ++result->hull_rebuilds;
+  }
+  try {
+    *hull = IncrementalHull(Columns(points, points.size(), &s));
+    hull->VisitNewFacets([](const double*, double) {});
+    *batch = points.size() + 1;
+    return Growth::kRebuilt;
+  } catch (const InternalError&) {
+    ++result->skipped_support_points;
+  }
+  *hull = IncrementalHull(Columns(points, *batch, nullptr));  // replay: these steps succeeded before
+  for (std::size_t i = *batch; i < points.size(); ++i) hull->AddPoint(points[i]);
+  hull->VisitNewFacets([](const double*, double) {});
+  return Growth::kSkipped;
+}
+
 }  // namespace
 
 double SupportRoundingBound(const WrenchSpaceModel& model) {
@@ -247,6 +286,7 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
     initial.col(static_cast<Eigen::Index>(i)) = points[i];
   IncrementalHull hull(initial);
   hull.VisitNewFacets([](const double*, double) {});  // the heap starts from a full scan
+  std::size_t batch = points.size();  // points[0, batch) were hulled in one batch, the rest one by one
 
   // The stopping test on certified bounds: U − L ≤ rel·U plus the rounding of both bounds.
   auto close_enough = [&](double certified_lower) {
@@ -321,7 +361,9 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
       refill();  // the heap missed a facet (a merge): start again from all of them
       continue;
     }
-    if (!hull.AddPoint(s)) {  // s is within rounding of P: no further progress along a
+    const Growth growth = Grow(points, s, &batch, &hull, &result);
+    // s is within rounding of P, or qhull cannot hull it with P: no further progress along a
+    if (growth == Growth::kInside || growth == Growth::kSkipped) {
       if (stalled) break;
       stalled = true;
       refill();
@@ -329,7 +371,11 @@ EpsilonResult ComputeEpsilon(const WrenchSpaceModel& model, const EpsilonOptions
     }
     stalled = false;
     points.push_back(s);
-    hull.VisitNewFacets(push);
+    if (growth == Growth::kRebuilt) {
+      refill();
+    } else {
+      hull.VisitNewFacets(push);
+    }
   }
   result.hull_vertices = hull.num_vertices();
   result.hull_facets = hull.num_facets();

@@ -56,6 +56,14 @@ void HandStatics::Validate(int num_contacts) const {
   for (std::size_t j = 0; j < jacobians.size(); ++j) {
     CheckShape(jacobians[j], 3, nq, "statics.jacobians[" + std::to_string(j) + "]");
   }
+  if (!angular_jacobians.empty()) {
+    GRASPQ_THROW_UNLESS(static_cast<int>(angular_jacobians.size()) == num_contacts,
+                        "statics.angular_jacobians: ", angular_jacobians.size(), " Jacobians for ",
+                        num_contacts, " contacts");
+    for (std::size_t j = 0; j < angular_jacobians.size(); ++j) {
+      CheckShape(angular_jacobians[j], 3, nq, "statics.angular_jacobians[" + std::to_string(j) + "]");
+    }
+  }
   const Eigen::Index ne = transmission.cols();
   if (ne > 0) CheckShape(transmission, nq, ne, "statics.transmission");
   if (structure.cols() > 0) CheckShape(structure, nq, structure.cols(), "statics.structure");

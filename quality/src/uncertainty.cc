@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "graspq/common/error.h"
+#include "graspq/quality/statics_force_set.h"
 
 namespace graspq::quality {
 namespace {
@@ -46,15 +47,32 @@ Eigen::Vector3d RandomUnit(std::mt19937_64& rng) {
   return v.normalized();
 }
 
+/// Δ and σ of the set `combined`: SupportShiftBound, or StaticsSupportShift under force_limits statics.
+StaticsShift WorstCaseShift(const WrenchSpaceModel& model, const Grasp& grasp,
+                            const std::vector<ContactUncertainty>& combined) {
+  if (model.statics) return StaticsSupportShift(model, grasp.contacts, *grasp.statics, combined);
+  StaticsShift out;
+  out.shift = SupportShiftBound(model, grasp.contacts, combined);
+  return out;
+}
+
+/// σ·(L − Δ), rounded down, when L − Δ > 0; L − Δ (≤ 0: certifies nothing) otherwise.
+double ScaledWorstCaseLower(double nominal_lower, const StaticsShift& shift) {
+  const double lower = CertifiedWorstCaseLower(nominal_lower, shift.shift);
+  if (!(lower > 0.0) || shift.scale == 1.0) return lower;
+  return shift.scale * lower * (1.0 - 4.0 * std::numeric_limits<double>::epsilon());
+}
+
 /// The largest uniform position radius r (normal angles as given) whose certified worst case stays
-/// above `threshold`: Δ(r) is continuous and increasing, so bisection on L − Δ(r) > threshold.
-double IcrRadius(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
-                 std::vector<ContactUncertainty> uncertainty, const ObjectPoseUncertainty& pose, double nominal_lower,
-                 double threshold) {
+/// above `threshold`: Δ(r) is continuous and increasing and σ(r) decreasing, so bisection on
+/// σ(r)·(L − Δ(r)) > threshold.
+double IcrRadius(const WrenchSpaceModel& model, const Grasp& grasp, std::vector<ContactUncertainty> uncertainty,
+                 const ObjectPoseUncertainty& pose, double nominal_lower, double threshold) {
+  const std::vector<Contact>& contacts = grasp.contacts;
   const auto lower_at = [&](double r) {
     for (auto& u : uncertainty) u.position = r;
     const auto combined = CombineObjectPoseUncertainty(contacts, model.conventions.reference_point, uncertainty, pose);
-    return CertifiedWorstCaseLower(nominal_lower, SupportShiftBound(model, contacts, combined));
+    return ScaledWorstCaseLower(nominal_lower, WorstCaseShift(model, grasp, combined));
   };
   if (!(lower_at(0.0) > threshold)) return 0.0;
   double lo = 0.0;
@@ -125,6 +143,7 @@ const char* ToString(WorstCaseStatus status) {
     case WorstCaseStatus::kNotRobust: return "not_robust";
     case WorstCaseStatus::kNotForceClosure: return "not_force_closure";
     case WorstCaseStatus::kUndecided: return "undecided";
+    case WorstCaseStatus::kNotCertifiable: return "not_certifiable";
   }
   return "unknown";
 }
@@ -152,8 +171,7 @@ std::vector<double> ContactWrenchShifts(const WrenchSpaceModel& model, const std
 double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
                          const std::vector<ContactUncertainty>& uncertainty) {
   GRASPQ_THROW_UNLESS(model.statics == nullptr,
-                      "uncertainty: the worst-case Q under force_limits statics is not available (use given or "
-                      "paper force limits)");
+                      "SupportShiftBound: force_limits statics has its own bound (StaticsSupportShift)");
   const std::vector<double> delta = ContactWrenchShifts(model, contacts, uncertainty);
   double shift = 0.0;
   for (const ActuatorGroup& g : model.groups) {
@@ -164,6 +182,76 @@ double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contac
     shift += worst;
   }
   return shift;
+}
+
+StaticsShift StaticsSupportShift(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
+                                 const HandStatics& statics, const std::vector<ContactUncertainty>& uncertainty) {
+  GRASPQ_THROW_UNLESS(model.statics != nullptr, "StaticsSupportShift: the wrench space is not force_limits statics");
+  const std::size_t nc = model.contacts.size();
+  GRASPQ_THROW_UNLESS(uncertainty.size() == nc && contacts.size() == nc,
+                      "uncertainty: one entry per contact expected (", nc, "), got ", uncertainty.size());
+  GRASPQ_THROW_UNLESS(statics.angular_jacobians.size() == nc,
+                      "statics.angular_jacobians (hand_angular_jacobian in a grasp file): the worst case under "
+                      "force_limits statics needs the angular Jacobian of every contact's link, got ",
+                      statics.angular_jacobians.size(), " for ", nc, " contacts");
+  StaticsShift out;
+  // S and U keep the balance and effort rows of a transmission or structure: equalities a moved contact
+  // does not keep (docs/measures.md, "Uncertainty under statics").
+  if (model.space != WrenchSpace::kF && !statics.IndependentJoints()) {
+    out.certifiable = false;
+    return out;
+  }
+  const StaticsSpace& space = *model.statics;
+  const double rho = model.conventions.torque_radius;
+  const Eigen::Vector3d& c = model.conventions.reference_point;
+  const Eigen::Index nq = statics.joint_torque_limits.size();
+  // Per contact j: the largest ‖f‖ per unit of its edge coefficients (the edges' length), and per unit ‖f‖
+  // the wrench shift (ContactWrenchShifts for a hard finger) and each joint's torque shift
+  // |J_k·(R − I) f| + |(Δp × J_ω,k)·R f| ≤ (‖J_k‖·2 sin(θ/2) + ‖J_ω,k‖·r)·‖f‖.
+  std::vector<double> edge(nc, 0.0), wrench(nc, 0.0);  // indexed by Grasp::contacts, as StaticsBlock
+  std::vector<Eigen::VectorXd> torque(nc, Eigen::VectorXd::Zero(statics.joint_torque_limits.size()));
+  for (std::size_t j = 0; j < nc; ++j) {
+    const ContactWrenchSet& set = model.contacts[j];
+    const auto i = static_cast<std::size_t>(set.contact_index);
+    const double chord = ChordFactor(uncertainty[i].normal_angle);
+    const double r = uncertainty[i].position;
+    const double arm = (contacts[i].p_WC - c).norm();
+    edge[i] = set.force_bound == ForceBound::kNormal ? std::sqrt(1.0 + set.friction * set.friction) : 1.0;
+    wrench[i] = std::hypot(chord, (r + arm * chord) / rho);
+    torque[i] = statics.jacobians[i].colwise().norm().transpose() * chord +
+                statics.angular_jacobians[i].colwise().norm().transpose() * r;
+  }
+  double scale = 1.0;
+  for (const StaticsBlock& b : space.blocks) {
+    if (!b.bounded) {
+      out.shift = std::numeric_limits<double>::infinity();
+      return out;
+    }
+    double shift = 0.0;
+    Eigen::VectorXd extra = Eigen::VectorXd::Zero(nq);
+    for (int j : b.contacts) {
+      shift = std::max(shift, edge[j] * wrench[j]);
+      extra = extra.cwiseMax(edge[j] * torque[j]);
+    }
+    shift *= b.coefficient_bound;
+    extra *= b.coefficient_bound;
+    out.shift = space.minkowski_sum ? out.shift + shift : std::max(out.shift, shift);
+    for (Eigen::Index k = 0; k < nq; ++k) {
+      const double limit = statics.joint_torque_limits[k];
+      if (std::isfinite(limit) && extra[k] > 0.0) scale = std::min(scale, limit / (limit + extra[k]));
+    }
+  }
+  // Rounding: Δ up (a sum of a few products), σ down.
+  out.shift *= 1.0 + 1e-12;
+  out.scale = scale * (1.0 - 1e-12);
+  return out;
+}
+
+std::optional<double> WorstCaseLowerBound(const WrenchSpaceModel& model, const Grasp& grasp,
+                                          const std::vector<ContactUncertainty>& combined, double nominal_lower) {
+  const StaticsShift shift = WorstCaseShift(model, grasp, combined);
+  if (!shift.certifiable) return std::nullopt;
+  return ScaledWorstCaseLower(nominal_lower, shift);
 }
 
 Grasp PerturbGrasp(const Grasp& nominal, const WrenchConventions& conventions,
@@ -180,6 +268,16 @@ Grasp PerturbGrasp(const Grasp& nominal, const WrenchConventions& conventions,
     c.p_WC += dp[j];
     c.n_WC = R[j] * frame.col(2);
     c.t1_WC = R[j] * frame.col(0);
+  }
+  if (g.statics) {  // the point moves on its link: v(p + dp) = v(p) + ω × dp
+    GRASPQ_THROW_UNLESS(g.statics->angular_jacobians.size() == g.contacts.size(),
+                        "statics.angular_jacobians (hand_angular_jacobian in a grasp file): a perturbed grasp "
+                        "under force_limits statics needs the angular Jacobian of every contact's link");
+    for (std::size_t j = 0; j < g.contacts.size(); ++j) {
+      Eigen::Matrix3d skew;
+      skew << 0.0, -dp[j].z(), dp[j].y(), dp[j].z(), 0.0, -dp[j].x(), -dp[j].y(), dp[j].x(), 0.0;
+      g.statics->jacobians[j] -= skew * g.statics->angular_jacobians[j];
+    }
   }
   return g;
 }
@@ -199,7 +297,9 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
   out.combined =
       CombineObjectPoseUncertainty(grasp.contacts, model.conventions.reference_point, uncertainty, options.object_pose);
   out.conventions = model.conventions;
-  out.support_shift = SupportShiftBound(model, grasp.contacts, out.combined);
+  const StaticsShift shift = WorstCaseShift(model, grasp, out.combined);
+  out.support_shift = shift.shift;
+  out.force_scale = shift.scale;
   out.nominal = ComputeEpsilon(model, options.epsilon);
   const EpsilonResult& nominal = out.nominal;
   if (nominal.status == EpsilonStatus::kNotForceClosure || nominal.status == EpsilonStatus::kDegenerate ||
@@ -209,8 +309,10 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
     return out;
   }
   out.upper = nominal.upper;
-  const double certified = CertifiedWorstCaseLower(nominal.lower, out.support_shift);
-  if (nominal.status == EpsilonStatus::kUndecided) {
+  const double certified = ScaledWorstCaseLower(nominal.lower, shift);
+  if (!shift.certifiable) {
+    out.status = WorstCaseStatus::kNotCertifiable;
+  } else if (nominal.status == EpsilonStatus::kUndecided) {
     out.status = WorstCaseStatus::kUndecided;
   } else {
     out.status = certified > 0.0 ? WorstCaseStatus::kCertified : WorstCaseStatus::kVacuous;
@@ -262,8 +364,8 @@ WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
   }
   if (out.status == WorstCaseStatus::kNotRobust) out.upper = 0.0;
   if (options.icr) {
-    out.icr_radius = nominal.status == EpsilonStatus::kForceClosure
-                         ? IcrRadius(model, grasp.contacts, uncertainty, options.object_pose, nominal.lower,
+    out.icr_radius = nominal.status == EpsilonStatus::kForceClosure && shift.certifiable
+                         ? IcrRadius(model, grasp, uncertainty, options.object_pose, nominal.lower,
                                      options.icr_threshold)
                          : 0.0;
   }

@@ -448,16 +448,17 @@ TEST(RankCliStream, ShardsPartitionTheCandidatesAndResumeContinuesACutStream) {
 }
 
 TEST(RankCliStream, ANumericalFailureIsRecordedWithAReproducerAndTheRunGoesOn) {
-  // tests/data/qhull_wide_merge_exact_cone.json makes qhull fail (QH6271 topology error, "wide merge") while
-  // adding a support point of GWS_F: a real numerical failure of the library, found by a seeded fuzz (if the
-  // library learns to handle it, replace this candidate by another that throws).
-  const json bad = ReadJson(std::string(GRASPQ_TEST_DATA_DIR) + "/qhull_wide_merge_exact_cone.json");
+  // Fault injection (hidden --test-fail-contacts): the 12-contact candidate throws while scored, as a qhull or
+  // solver failure would. (Until issue 11's hull rebuild, tests/data/qhull_wide_merge_exact_cone.json was a
+  // real such failure; it now gives a certified result, see EpsilonAdversarial.QhullWideMergeFixture*.)
+  const json bad = ReadJson(Data("grasps/cube_frictionless_12.json"));
   const std::string path = Temp("numerical.jsonl");
   WriteLines(path, {json({{"id", "before"}, {"grasp", ReadJson(Data("grasps/fig1_three_contacts.json"))}}).dump(),
-                    json({{"id", "qhull"}, {"grasp", bad}}).dump(),
+                    json({{"id", "injected"}, {"grasp", bad}}).dump(),
                     json({{"id", "after"}, {"grasp", ReadJson(Data("grasps/soft_face_centres.json"))}}).dump()});
   const std::string p = Temp("numerical_out");
-  const CliResult r = RunCli("rank " + Quote(path) + " --measures Q_S,Q_F --threads 2 --stream " + Quote(p));
+  const CliResult r = RunCli("rank " + Quote(path) + " --measures Q_S,Q_F --threads 2 --test-fail-contacts 12 --stream " +
+                             Quote(p));
   ASSERT_EQ(r.exit_code, 3) << r.err;  // completed with failures
   EXPECT_NE(r.err.find("completed with failures"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("reproduce: graspq score"), std::string::npos) << r.err;
@@ -467,15 +468,16 @@ TEST(RankCliStream, ANumericalFailureIsRecordedWithAReproducerAndTheRunGoesOn) {
   EXPECT_EQ(records[2]["status"], "ok");
   const json& f = records[1];
   EXPECT_EQ(f["status"], "numerical_failure");
-  EXPECT_NE(f["error"].get<std::string>().find("qhull"), std::string::npos) << f["error"];
+  EXPECT_NE(f["error"].get<std::string>().find("injected failure: a grasp with 12 contacts"), std::string::npos)
+      << f["error"];
   EXPECT_EQ(f["reproducer"], p + ".failures/candidate_1.grasp.json");
   const json summary = json::parse(r.out).at("summary");
   EXPECT_EQ(summary.at("by_status").at("numerical_failure"), 1);
   EXPECT_EQ(summary.at("failures_listed").at(0).at("reproducer"), f["reproducer"]);
-  // The reproducer fails the same way in `graspq score`.
+  // The reproducer is the candidate as scored: `graspq score` takes it (without the injection it succeeds).
   const CliResult s = RunCli(f["reproduce"].get<std::string>().substr(7));
-  EXPECT_EQ(s.exit_code, 1);
-  EXPECT_NE(s.err.find("qhull failed"), std::string::npos) << s.err;
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(json::parse(s.out)["contacts"].size(), 12u);
 }
 
 }  // namespace

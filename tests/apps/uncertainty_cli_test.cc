@@ -207,10 +207,13 @@ TEST(UncertaintyCli, PlanRobustQuScoresTheCertifiedWorstCaseThatGraspqScoreRepro
   const auto ps = RunCli("score -", pg["grasp"].dump());
   ASSERT_EQ(ps.exit_code, 0) << ps.err;
   EXPECT_EQ(json::parse(ps.out)["measures"]["Q_U"]["worst_case"]["lower"], pg["measures"]["Q_U"]["worst_case"]["lower"]);
-  // Statics is not covered by the bound: refused before any work.
-  const auto statics = RunCli(plan + " --objective robust_qu --force-limits statics");
-  EXPECT_EQ(statics.exit_code, 2);
-  EXPECT_NE(statics.err.find("robust_qu needs force limits paper"), std::string::npos) << statics.err;
+  // Under statics the parallel jaw's mimic coupling adds balance rows to GWS_U that a moved contact does not
+  // keep: no candidate is certifiable, each is rejected as such (docs/measures.md, "Uncertainty under statics").
+  const auto statics = RunCli(plan + " --objective robust_qu --force-limits statics --uncertainty 0.0005");
+  ASSERT_EQ(statics.exit_code, 0) << statics.err;
+  const json sd = json::parse(statics.out);
+  EXPECT_TRUE(sd["grasps"].empty());
+  EXPECT_GT(sd["summary"]["rejections"]["worst_case_not_certified"].get<int>(), 0) << sd["summary"].dump();
 }
 
 TEST(UncertaintyCli, NoUncertaintyNoWorstCase) {

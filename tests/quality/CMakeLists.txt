@@ -27,7 +27,7 @@ graspq_add_test(robustness_tests
 # force_limits = statics (issue 22): invariants and a vertex-enumeration reference.
 # Worst-case Q_ε under contact uncertainty: 10^4 perturbed grasps per space (10^3 under the sanitizers).
 graspq_add_test(uncertainty_tests
-  SOURCES uncertainty_test.cc
+  SOURCES uncertainty_test.cc uncertainty_statics_test.cc
   LIBS graspq::quality)
 if(GRASPQ_SANITIZE)
   target_compile_definitions(uncertainty_tests PRIVATE GRASPQ_TEST_SANITIZED=1)

@@ -283,10 +283,11 @@ TEST(EpsilonAdversarial, CertifiedInradiusOfMergedHullIsBelowTheExactOne) {
 // ---- qhull QH6271 "wide merge" (issue 11's seeded fuzz) -------------------------------------------
 // The family of tests/data/qhull_wide_merge_exact_cone.json: 3 contacts spread over 1e-3 … 4e2 m,
 // μ = 100, exact cones, force bounds over five orders of magnitude. qhull (with Q12) can still stop
-// with a QH6271 topology error while a support point is added: a known limitation, translated at the
-// boundary into an InternalError that carries the case. The contract checked here: every case gives a
-// consistent certified result or such an InternalError naming qhull with every hull point at 17
-// digits (a reproducer) — never another exception type, a crash, or lower > upper.
+// with a QH6271 topology error while a support point is added; the inner polytope is then rebuilt (or the
+// point skipped), so a result stays certified. The contract checked here: every case gives a consistent
+// certified result, or (if a rebuild of points qhull hulled before failed) an InternalError naming qhull
+// with every hull point at 17 digits (a reproducer) — never another exception type, a crash, or
+// lower > upper.
 Grasp WideMergeFamilyGrasp(std::mt19937& rng) {
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const double spread[3] = {1e-3, 1e2, 4e2};
@@ -325,14 +326,15 @@ TEST(EpsilonAdversarial, QhullWideMergeFamilyIsCertifiedOrReportedWithTheCase) {
       }
     }
   }
-  EXPECT_GT(results, 0);
-  RecordProperty("qhull_failures", failures);
+  EXPECT_EQ(results, 4);  // since the hull rebuild, every seeded case is certified
+  EXPECT_EQ(failures, 0);
 }
 
-// The fixture itself (found by the fuzz; rank_cli_test uses it as its real numerical failure). This
-// pins today's behaviour: if the library learns to handle the case, this test fails and both it and
-// rank's failure-record test need another case that throws.
-TEST(EpsilonAdversarial, QhullWideMergeFixtureFailsWithAReproducer) {
+// The fixture itself (found by the fuzz). qhull stops with QH6271 while growing GWS_F's inner polytope; the
+// polytope is rebuilt (docs/measures.md, "When qhull fails while the polytope grows") and the result is
+// certified. Independent check: linear cones with m edges inscribed in the exact cone (μ) and circumscribed
+// about it (μ / cos(π/m)) give GWS_F ⊆ exact ⊆ GWS_F', so Q_inscribed ≤ Q_exact ≤ Q_circumscribed.
+TEST(EpsilonAdversarial, QhullWideMergeFixtureIsCertifiedAfterAHullRebuild) {
   std::ifstream in(std::string(GRASPQ_TEST_DATA_DIR) + "/qhull_wide_merge_exact_cone.json");
   ASSERT_TRUE(in) << "tests/data/qhull_wide_merge_exact_cone.json";
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -349,14 +351,22 @@ TEST(EpsilonAdversarial, QhullWideMergeFixtureFailsWithAReproducer) {
   }
   g.cone.model = ConeModel::kExact;
   ExpectConsistent(ComputeEpsilon(g, WrenchSpace::kS), "fixture S");
-  try {
-    const EpsilonResult r = ComputeEpsilon(g, WrenchSpace::kF);
-    ADD_FAILURE() << "qhull no longer fails on the fixture (status " << ToString(r.status)
-                  << "): replace it here and in rank_cli_test";
-  } catch (const InternalError& e) {
-    ExpectQhullReproducer(e, "fixture F");
-    EXPECT_NE(std::string(e.what()).find("QH6271"), std::string::npos) << e.what();
-  }
+  const EpsilonResult f = ComputeEpsilon(g, WrenchSpace::kF);
+  ExpectConsistent(f, "fixture F");
+  ASSERT_EQ(f.status, EpsilonStatus::kForceClosure);
+  EXPECT_GT(f.hull_rebuilds, 0) << "qhull no longer fails on the fixture: the rebuild path needs another case";
+  EXPECT_TRUE(f.converged);
+  constexpr int kEdges = 64;
+  Grasp inscribed = g, circumscribed = g;
+  inscribed.cone = circumscribed.cone = ConeOptions{};
+  inscribed.cone.model = circumscribed.cone.model = ConeModel::kLinear;
+  inscribed.cone.edges = circumscribed.cone.edges = kEdges;
+  for (Contact& c : circumscribed.contacts) c.friction /= std::cos(M_PI / kEdges);
+  const EpsilonResult qi = ComputeEpsilon(inscribed, WrenchSpace::kF);
+  const EpsilonResult qc = ComputeEpsilon(circumscribed, WrenchSpace::kF);
+  EXPECT_LE(qi.lower, f.upper);
+  EXPECT_LE(f.lower, qc.upper);
+  EXPECT_GT(f.lower, 0.99 * qi.lower);  // and tight: within the cones' own gap (0.1 % here)
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -141,6 +142,42 @@ TEST(Socp, IterationBudgetIsReported) {
   const SocpResult r = SolveSocp(p, Eigen::Vector2d::Zero(), o);
   EXPECT_EQ(r.status, SocpStatus::kIterationLimit);
   EXPECT_GT(SocpMinSlack(p, r.x), 0.0);
+}
+
+TEST(Socp, ABadlyScaledProblemEndsInAStalledLineSearchAndItsCertificateStillHolds) {
+  // Found by a seeded search over badly scaled random problems (seed 2610 of 20000; about 1 in 400
+  // stalls): max c·x over x ∈ [−B, B] and one 3-D cone whose rows are ~1e4–1e6 times larger than
+  // the optimum. At the last centring the rounding of F = −τ c·x + ψ hides every decrease while
+  // λ² ∈ [1e-5, 1e-4): the line search stalls, the point is taken as centred and the status says
+  // so (kStalled, not kOptimal). If the solver learns to avoid this stall, find another case.
+  SocpProblem p;
+  const double B = 1992.2350147235545;
+  p.c = Eigen::VectorXd::Constant(1, 0.85955202967715061);
+  p.A = Eigen::MatrixXd(5, 1);
+  p.A << -1.0, 1.0, 57834.593018260552, 46098.036464893717, 58268.631712084403;
+  p.b = Eigen::VectorXd(5);
+  p.b << B, B, 922978.8477368569, 67706.237564574447, -47702.848154528605;
+  p.cone_dims = {1, 1, 3};
+  const SocpResult r = SolveSocp(p, Eigen::VectorXd::Zero(1));
+  EXPECT_EQ(r.status, SocpStatus::kStalled) << SocpStatusName(r.status);
+  EXPECT_GE(r.stalled_line_searches, 1);
+  // The exact optimum, independently: c > 0 and the box is slack, so x* is the larger root of
+  // (a x + b0)² = (v1 x + w1)² + (v2 x + w2)² (the cone's boundary), in long double.
+  const long double a = p.A(2, 0), b0 = p.b[2], v1 = p.A(3, 0), w1 = p.b[3], v2 = p.A(4, 0),
+                    w2 = p.b[4];
+  const long double qa = a * a - v1 * v1 - v2 * v2, qb = 2 * (a * b0 - v1 * w1 - v2 * w2),
+                    qc = b0 * b0 - w1 * w1 - w2 * w2;
+  const long double disc = std::sqrt(qb * qb - 4 * qa * qc);
+  const double x_star = static_cast<double>(std::max((-qb + disc) / (2 * qa), (-qb - disc) / (2 * qa)));
+  ASSERT_LT(std::abs(x_star), B);
+  const double optimum = p.c[0] * x_star;
+  // The stalled point is feasible and near-optimal, and the certificate still bounds the optimum:
+  // for feasible x, c·x ≤ ζᵀb + ‖c + Aᵀζ‖∞·‖x‖₁ with ‖x‖₁ ≤ B.
+  EXPECT_GT(SocpMinSlack(p, r.x), 0.0);
+  EXPECT_LE(r.value, optimum + 1e-12 * std::abs(optimum));
+  EXPECT_NEAR(r.value, optimum, 1e-9 * std::abs(optimum));
+  EXPECT_GE(r.dual_value + r.dual_residual * B, optimum - 1e-12 * std::abs(optimum));
+  ExpectCertificate(p, r, 1e-9 * std::abs(optimum));
 }
 
 }  // namespace

@@ -88,6 +88,13 @@ struct EpsilonResult {
   int support_queries = 0;           ///< Support-function evaluations.
   int hull_vertices = 0;             ///< Vertices of the final inner polytope.
   int hull_facets = 0;               ///< Facets of the final inner polytope.
+  /// Times qhull failed while adding a support point incrementally (e.g. QH6271, a "wide merge"
+  /// topology error) and the inner polytope was rebuilt in one batch from its points.
+  int hull_rebuilds = 0;
+  /// Support points left out of the inner polytope because qhull could not hull them even in a
+  /// batch rebuild. P stays a subset of the GWS, so the bounds stay certified; the run may end
+  /// with converged = false.
+  int skipped_support_points = 0;
   double seconds = 0.0;              ///< Wall time of the computation.
   WrenchConventions conventions;     ///< Conventions the result was computed with.
   /// kUnboundedForce: the contacts whose force nothing limits (indices into Grasp::contacts).
@@ -96,7 +103,8 @@ struct EpsilonResult {
 
 /// Q_ε of GWS_space for `grasp`. Throws graspq::InputError for invalid input (Grasp::Validate,
 /// EpsilonOptions::Validate, space == kU without an actuation matrix) and graspq::InternalError
-/// with a reproducible case if qhull fails. Thread-safe: no global state; different calls may run
+/// with a reproducible case if qhull fails on the initial polytope or on a batch rebuild of it (a
+/// failure while adding one support point is recovered: see hull_rebuilds). Thread-safe: no global state; different calls may run
 /// concurrently.
 EpsilonResult ComputeEpsilon(const Grasp& grasp, WrenchSpace space,
                              const EpsilonOptions& options = {});

@@ -52,6 +52,11 @@ struct HandStatics {
   /// one cap (the smallest of theirs): Σ over the link's contacts of f_n ≤ cap, so that splitting a
   /// patch into more contact points does not raise it.
   Eigen::VectorXd contact_caps;
+  /// Optional: one 3 × nq angular-velocity Jacobian per contact, of the link the contact is on
+  /// (world, rad per unit joint coordinate). Empty = not given. Needed only for the worst case under
+  /// uncertainty (uncertainty.h): a contact point that moves by Δp on its link has the Jacobian
+  /// J − [Δp]× J_ω.
+  std::vector<Eigen::MatrixXd> angular_jacobians;
 
   /// True when T and N have no columns (independent joints).
   bool IndependentJoints() const { return transmission.cols() == 0 && structure.cols() == 0; }

@@ -9,6 +9,10 @@
 ///
 /// The reference point c and torque radius ρ are those of the nominal grasp and held fixed (the object
 /// does not move with the contacts); the force bounds f_max,j and the actuation matrix are held fixed.
+/// Under force_limits statics the hand's posture is held fixed and a contact that moves by Δp on its
+/// link has the Jacobian J − [Δp]× J_ω (HandStatics::angular_jacobians); the bound is then
+/// σ·(L − Δ) with σ ≤ 1 the scale at which every nominal force set, turned with its normals and
+/// moved with its points, stays within the joint limits (docs/measures.md, "Uncertainty under statics").
 
 #include <cstdint>
 #include <optional>
@@ -71,9 +75,14 @@ enum class WorstCaseStatus {
   kNotRobust,        ///< A sampled grasp of the set is not force closure: the worst Q is 0 (witness kept).
   kNotForceClosure,  ///< The nominal grasp is not force closure (or degenerate): worst Q = 0.
   kUndecided,        ///< The nominal Q_ε is undecided (exact cones at the boundary): 0 ≤ worst Q ≤ upper.
+  /// force_limits statics with a transmission or structure (T, N) in GWS_S or GWS_U: the force set has
+  /// equality rows (τ ∈ range[T N]) that a moved contact does not keep, so no bound is certified
+  /// (0 ≤ worst Q ≤ upper from the samples). An underactuated finger whose contact moves is in
+  /// general not in equilibrium: physics, not a missing bound.
+  kNotCertifiable,
 };
 
-/// "certified" / "vacuous" / "not_robust" / "not_force_closure" / "undecided".
+/// "certified" / "vacuous" / "not_robust" / "not_force_closure" / "undecided" / "not_certifiable".
 const char* ToString(WorstCaseStatus status);
 
 /// Result of ComputeWorstCaseEpsilon. Wrench quantities in N (moments divided by ρ).
@@ -84,6 +93,8 @@ struct WorstCaseResult {
   double upper = 0.0;  ///< min over the nominal and the sampled grasps of their certified upper bounds.
   /// Δ: the bound on how far any support value of the GWS can move within the set (lower = L_nominal − Δ).
   double support_shift = 0.0;
+  /// σ ∈ (0, 1]: lower = σ·(L_nominal − Δ). 1 unless force_limits statics (StaticsSupportShift).
+  double force_scale = 1.0;
   EpsilonResult nominal;             ///< Q_ε of the nominal grasp.
   int samples = 0;                   ///< Perturbed grasps evaluated.
   int worst_sample = -1;             ///< The sample that gave `upper` (-1: the nominal grasp).
@@ -107,22 +118,44 @@ std::vector<double> ContactWrenchShifts(const WrenchSpaceModel& model, const std
                                         const std::vector<ContactUncertainty>& uncertainty);
 
 /// Δ = Σ_groups max_{j ∈ group} w_j δ_j: no support value h(u), ‖u‖ = 1, of the GWS moves by more
-/// within the set. Throws InputError for force_limits statics (not covered yet).
+/// within the set. Throws InputError for force_limits statics (see StaticsSupportShift).
 double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
                          const std::vector<ContactUncertainty>& uncertainty);
+
+/// force_limits statics: every grasp of the uncertainty set has h'(u) ≥ scale·(h(u) − shift) for every
+/// unit u, where h is the nominal statics GWS's support (docs/measures.md, "Uncertainty under statics").
+struct StaticsShift {
+  bool certifiable = true;  ///< False for S / U with a transmission or structure (kNotCertifiable).
+  double scale = 1.0;       ///< σ ∈ (0, 1].
+  double shift = 0.0;       ///< Δ [N].
+};
+
+/// The StaticsShift of a statics `model` for the hand's statics `statics` (with angular_jacobians) and
+/// one ContactUncertainty per contact. Throws InputError naming "statics.angular_jacobians"
+/// (hand_angular_jacobian in a grasp file) when they are missing, or if the model is not statics.
+StaticsShift StaticsSupportShift(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
+                                 const HandStatics& statics, const std::vector<ContactUncertainty>& uncertainty);
 
 /// The certified worst-case lower bound L − Δ of a nominal certified lower bound L and a support shift Δ,
 /// with the rounding of Δ's evaluation covered (may be ≤ 0: then it certifies nothing).
 double CertifiedWorstCaseLower(double nominal_lower, double support_shift);
 
+/// The certified worst-case lower bound over the set `combined` (one entry per contact, object pose
+/// included) of `model` = BuildWrenchSpace(grasp, ·) with nominal certified lower bound L: L − Δ, or
+/// σ·(L − Δ) under force_limits statics (≤ 0: certifies nothing); std::nullopt when the statics set is
+/// not certifiable (kNotCertifiable). Throws as SupportShiftBound / StaticsSupportShift.
+std::optional<double> WorstCaseLowerBound(const WrenchSpaceModel& model, const Grasp& grasp,
+                                          const std::vector<ContactUncertainty>& combined, double nominal_lower);
+
 /// `nominal` with contact j moved by dp[j] (world, m) and its frame turned by R[j] (normal R n, tangent R t1),
-/// the reference point and torque radius fixed at `conventions`.
+/// the reference point and torque radius fixed at `conventions`. Under force_limits statics each contact's
+/// Jacobian becomes J_j − [dp_j]× J_ω,j (the point moves on its link; needs angular_jacobians).
 Grasp PerturbGrasp(const Grasp& nominal, const WrenchConventions& conventions,
                    const std::vector<Eigen::Vector3d>& dp, const std::vector<Eigen::Matrix3d>& R);
 
 /// The worst-case Q_ε of GWS_space over the uncertainty set (one ContactUncertainty per contact).
 /// Throws InputError for invalid input (as ComputeEpsilon, a size mismatch, invalid uncertainty or
-/// options, force_limits statics) and InternalError with the case if a sampled grasp's certified upper
+/// options, force_limits statics without angular Jacobians) and InternalError with the case if a sampled grasp's certified upper
 /// bound falls below the certified worst-case lower bound (a defect, never hidden).
 WorstCaseResult ComputeWorstCaseEpsilon(const Grasp& grasp, WrenchSpace space,
                                         const std::vector<ContactUncertainty>& uncertainty,
