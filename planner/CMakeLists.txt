@@ -4,6 +4,8 @@ graspq_add_library(planner
     src/approach.cc
     src/backend.cc
     src/closing.cc
+    src/link_motion_bound.cc
+    src/conservative_advancement.cc
     src/collision.cc
     src/planner.cc
     src/preshape.cc

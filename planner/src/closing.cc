@@ -10,6 +10,7 @@
 #include "graspq/common/error.h"
 #include "graspq/kinematics/actuation.h"
 #include "graspq/kinematics/forward_kinematics.h"
+#include "conservative_advancement.h"
 
 namespace graspq::planner {
 namespace {
@@ -65,6 +66,14 @@ void ClosingOptions::Validate() const {
                       "closing.max_wrist_shift must be >= 0 [m], got ", max_wrist_shift);
 }
 
+const char* ClosingMethodName(ClosingMethod method) {
+  switch (method) {
+    case ClosingMethod::kFixedStep: return "fixed_step";
+    case ClosingMethod::kConservativeAdvancement: return "conservative_advancement";
+  }
+  return "fixed_step";
+}
+
 const char* ClosingStatusName(ClosingStatus status) {
   switch (status) {
     case ClosingStatus::kClosed: return "closed";
@@ -99,7 +108,7 @@ std::vector<HandContact> ExtractContacts(const kinematics::HandModel& hand, cons
   for (int l = 0; l < static_cast<int>(hand.links.size()); ++l) {
     if (!scene.HasGeometry(l)) continue;
     if (!scene.MaybeWithin(l, X[static_cast<std::size_t>(l)], options.contact_tolerance)) continue;
-    const LinkObjectProximity prox = scene.ObjectProximity(l, X[static_cast<std::size_t>(l)]);
+    const LinkObjectProximity prox = scene.ObjectProximity(l, X[static_cast<std::size_t>(l)], &st.fcl);
     ++st.collision_checks;
     if (!(prox.distance <= options.contact_tolerance)) continue;
     auto project = [&](const Eigen::Vector3d& p_W) {
@@ -217,13 +226,13 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
     ScopedTimer t(&st.collision_seconds);
     for (int l : geometry_links) {
       ++st.collision_checks;
-      if (scene.CollidesWithObject(l, Xw[static_cast<std::size_t>(l)])) {
+      if (scene.CollidesWithObject(l, Xw[static_cast<std::size_t>(l)], &st.fcl)) {
         return finish_rejected(ClosingStatus::kPreshapeHitsObject);
       }
     }
     for (int l : geometry_links) {
       ++st.collision_checks;
-      if (scene.CollidingObstacle(l, Xw[static_cast<std::size_t>(l)]) >= 0) {
+      if (scene.CollidingObstacle(l, Xw[static_cast<std::size_t>(l)], &st.fcl) >= 0) {
         return finish_rejected(ClosingStatus::kPreshapeHitsObstacle);
       }
     }
@@ -231,7 +240,7 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
       for (const auto& [a, b] : hand.self_collision_pairs) {
         if (!scene.HasGeometry(a) || !scene.HasGeometry(b)) continue;
         ++st.collision_checks;
-        if (scene.LinksCollide(a, Xw[static_cast<std::size_t>(a)], b, Xw[static_cast<std::size_t>(b)])) continue;
+        if (scene.LinksCollide(a, Xw[static_cast<std::size_t>(a)], b, Xw[static_cast<std::size_t>(b)], &st.fcl)) continue;
         partners[static_cast<std::size_t>(a)].push_back(b);
         partners[static_cast<std::size_t>(b)].push_back(a);
       }
@@ -279,28 +288,28 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
     *wrist = anchor < 0 ? X_wrist : Eigen::Isometry3d(X_W_anchor * Xh_s[static_cast<std::size_t>(anchor)].inverse());
     to_world(*wrist, Xh_s, &Xw_s);
   };
-  // Collision test of the checked links at q + s·dq; fills *out with what they hit.
-  auto collides_at = [&](const Eigen::VectorXd& dq, double s, std::vector<Hit>* out) {
+  // Collision test of `links` at q + s·dq; fills *out with what they hit.
+  auto collides_at = [&](const std::vector<int>& links, const Eigen::VectorXd& dq, double s, std::vector<Hit>* out) {
     out->clear();
     Eigen::VectorXd qs;
     Eigen::Isometry3d wrist;
     pose_at(dq, s, &qs, &wrist);
     ScopedTimer t(&st.collision_seconds);
-    for (int l : checked) {
+    for (int l : links) {
       const Eigen::Isometry3d& X_WL = Xw_s[static_cast<std::size_t>(l)];
       ++st.collision_checks;
-      if (scene.CollidesWithObject(l, X_WL)) {
+      if (scene.CollidesWithObject(l, X_WL, &st.fcl)) {
         out->push_back({l, HitKind::kObject});
         continue;
       }
       ++st.collision_checks;
-      if (scene.CollidingObstacle(l, X_WL) >= 0) {
+      if (scene.CollidingObstacle(l, X_WL, &st.fcl) >= 0) {
         out->push_back({l, HitKind::kObstacle});
         continue;
       }
       for (int m : partners[static_cast<std::size_t>(l)]) {
         ++st.collision_checks;
-        if (scene.LinksCollide(l, X_WL, m, Xw_s[static_cast<std::size_t>(m)])) {
+        if (scene.LinksCollide(l, X_WL, m, Xw_s[static_cast<std::size_t>(m)], &st.fcl)) {
           out->push_back({l, HitKind::kSelf});
           break;
         }
@@ -310,6 +319,101 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
       out->push_back({anchor, HitKind::kObject});  // the self-centring range is used up
     }
     return !out->empty();
+  };
+  // Bisection of a step that collides at hi (hits in *hits_hi) and is free at lo: the last free fraction.
+  auto bisect = [&](const std::vector<int>& links, const Eigen::VectorXd& dq, double lo, double hi) {
+    for (int it = 0; it < options.bisection_iterations; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (collides_at(links, dq, mid, &hits)) {
+        hi = mid;
+        hits_hi = hits;
+      } else {
+        lo = mid;
+      }
+    }
+    return lo;
+  };
+  // Fixed step: test the end of the step, bisect if it collides.
+  auto fixed_step = [&](const Eigen::VectorXd& dq) {
+    if (!collides_at(checked, dq, 1.0, &hits)) {
+      hits_hi.clear();
+      return 1.0;
+    }
+    hits_hi = hits;
+    return bisect(checked, dq, 0.0, 1.0);
+  };
+  internal::ConservativeAdvancement ca(hand, object, scene, options, partners, X_WH, &st);
+  auto conservative_step = [&](const Eigen::VectorXd& dq) {
+    internal::ConservativeAdvancement::Plan plan;
+    {
+      ScopedTimer t(&st.collision_seconds);
+      plan = ca.PlanStep(q, lower, upper, dq, Xw, checked, anchor);
+    }
+    if (plan.body >= std::min(plan.target, 1.0)) {
+      // Free of the object and the obstacles for at least one fixed step (or to the limit): take all of it.
+      // Link pairs not certified that far are tested at the end of every fixed step beyond their
+      // certified part; a colliding one is bisected from the previous point.
+      const double S = std::min(plan.body, plan.target);
+      double prev = std::min(plan.certified, S);
+      for (double sigma = std::floor(prev) + 1; prev < S; sigma += 1) {
+        const double at = std::min(sigma, S);
+        std::vector<int> links;
+        {
+          Eigen::VectorXd qs;
+          Eigen::Isometry3d wrist;
+          pose_at(dq, at, &qs, &wrist);
+          ScopedTimer t(&st.collision_seconds);
+          for (const auto& ps : plan.pairs) {
+            if (ps.certified >= at) continue;
+            const auto [a, b] = ca.PairLinks(ps.pair);
+            ++st.collision_checks;
+            if (scene.LinksCollide(a, Xw_s[static_cast<std::size_t>(a)], b, Xw_s[static_cast<std::size_t>(b)], &st.fcl)) {
+              for (int l : {a, b}) {
+                if (std::find(checked.begin(), checked.end(), l) != checked.end()) AddUnique(&links, l);
+              }
+            }
+          }
+        }
+        if (!links.empty() && collides_at(links, dq, at, &hits)) {
+          hits_hi = hits;
+          const double s = bisect(links, dq, prev, at);
+          ca.Advance(s);
+          return s;
+        }
+        prev = at;
+      }
+      hits_hi.clear();
+      ca.Advance(S);
+      return S;
+    }
+    // Within one step of a contact: the fixed step from the certified fraction, tested at its end; a free
+    // end must be certified by the distances there with certify_near_contact (no tunnelling), else the
+    // step is halved.
+    double s_end = std::min(1.0, plan.target), last_free = -1;
+    for (int attempt = 0; attempt <= options.bisection_iterations; ++attempt) {
+      if (collides_at(plan.near, dq, s_end, &hits)) {
+        hits_hi = hits;
+        const double s = bisect(plan.near, dq, plan.certified, s_end);
+        ca.Advance(s);
+        return s;
+      }
+      last_free = s_end;
+      if (!options.certify_near_contact) break;  // the fixed step's semantics
+      bool certified = false;
+      {
+        ScopedTimer t(&st.collision_seconds);
+        certified = ca.CertifyEnd(s_end, Xw_s);
+      }
+      if (certified) {
+        hits_hi.clear();
+        ca.Advance(s_end, /*use_end_bounds=*/true);
+        return s_end;
+      }
+      s_end = plan.certified + 0.5 * (s_end - plan.certified);
+    }
+    hits_hi.clear();
+    ca.Advance(last_free);
+    return last_free;
   };
 
   // 2. Closing.
@@ -347,23 +451,8 @@ ClosingResult CloseHand(const kinematics::HandModel& hand, const objects::Object
         }
       }
     }
-    double accepted = 1.0;
-    if (collides_at(dq, 1.0, &hits)) {
-      double lo = 0, hi = 1;
-      hits_hi = hits;
-      for (int it = 0; it < options.bisection_iterations; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        if (collides_at(dq, mid, &hits)) {
-          hi = mid;
-          hits_hi = hits;
-        } else {
-          lo = mid;
-        }
-      }
-      accepted = lo;
-    } else {
-      hits_hi.clear();
-    }
+    const double accepted =
+        options.method == ClosingMethod::kFixedStep ? fixed_step(dq) : conservative_step(dq);
     Eigen::VectorXd q_new;
     pose_at(dq, accepted, &q_new, &X_wrist);
     q = q_new;

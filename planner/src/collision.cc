@@ -47,12 +47,51 @@ namespace {
 using Geometry = fcl::CollisionGeometryd;
 
 struct Shape {
+  kinematics::ShapeType type = kinematics::ShapeType::kBox;
+  Eigen::Vector3d box_half = Eigen::Vector3d::Zero();  // kBox: half edge lengths in G
+  double cyl_radius = 0, cyl_half_length = 0;          // kCylinder (axis z of G); kSphere: cyl_radius
   std::shared_ptr<Geometry> geometry;
   Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();
   Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  // bounding-sphere centre in L
   double radius = 0;                              // bounding-sphere radius [m]
   std::vector<Eigen::Vector3d> vertices_L;        // mesh elements: the scaled vertices in L
 };
+
+/// Support of the shape placed at X_WG along the unit direction d_W: max over its points of d_W·p [m].
+double Support(const Shape& s, const Eigen::Isometry3d& X_WL, const Eigen::Vector3d& d_W) {
+  const Eigen::Isometry3d X_WG = X_WL * s.X_LG;
+  const Eigen::Vector3d d_G = X_WG.linear().transpose() * d_W;
+  const double c = d_W.dot(X_WG.translation());
+  switch (s.type) {
+    case kinematics::ShapeType::kBox: return c + d_G.cwiseAbs().dot(s.box_half);
+    case kinematics::ShapeType::kCylinder:
+      return c + std::abs(d_G.z()) * s.cyl_half_length +
+             s.cyl_radius * std::sqrt(std::max(0.0, d_G.x() * d_G.x() + d_G.y() * d_G.y()));
+    case kinematics::ShapeType::kSphere: return c + s.cyl_radius * d_G.norm();
+    case kinematics::ShapeType::kMesh: break;
+  }
+  const Eigen::Vector3d d_L = X_WL.linear().transpose() * d_W;
+  double best = -std::numeric_limits<double>::infinity();
+  for (const auto& p : s.vertices_L) best = std::max(best, d_L.dot(p));
+  return best + d_W.dot(X_WL.translation());
+}
+
+/// FCL distance between two placed geometries, as a lower bound (less the GJK slack, ≥ 0). FCL 0.7's two GJK
+/// solvers each overestimate in some cases (libccd: box–box, e.g. 33 mm for 25 mm; FCL's own: a box near
+/// the mug's mesh, 1.55 mm for 1.24 mm; tests/planner/closing_advancement_test.cc): the smaller is used.
+double FclDistanceLowerBound(const Geometry* a, const fcl::Transform3d& X_Wa, const Geometry* b,
+                             const fcl::Transform3d& X_Wb, double slack, FclQueryCounts* counts) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const fcl::GJKSolverType solver : {fcl::GST_LIBCCD, fcl::GST_INDEP}) {
+    fcl::DistanceRequestd request;
+    request.gjk_solver_type = solver;
+    fcl::DistanceResultd result;
+    fcl::distance(a, X_Wa, b, X_Wb, request, result);
+    if (counts != nullptr) ++counts->distance;
+    best = std::min(best, result.min_distance);
+  }
+  return std::max(0.0, best - slack);
+}
 
 /// Squared distance from p to the box.
 double SquaredDistanceToBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
@@ -175,6 +214,7 @@ std::shared_ptr<Geometry> MeshGeometry(const kinematics::CollisionShape& c, cons
 struct CollisionScene::Impl {
   std::vector<std::vector<Shape>> shapes;          // per link
   std::vector<std::vector<Eigen::Vector3d>> probes;  // per link, in L
+  std::vector<std::vector<ShapeSphere>> spheres;     // per link, in L
   std::shared_ptr<const objects::CollisionMesh> object;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   Eigen::AlignedBox3d object_box_W;  // world AABB of the object's vertices (broad phase)
@@ -210,10 +250,15 @@ CollisionScene::CollisionScene(const kinematics::HandModel& hand, const objects:
   const std::size_t nl = hand.links.size();
   impl_->shapes.resize(nl);
   impl_->probes.resize(nl);
+  impl_->spheres.resize(nl);
   for (std::size_t l = 0; l < nl; ++l) {
     for (const kinematics::CollisionShape& c : hand.links[l].collisions) {
       Shape s;
+      s.type = c.type;
       s.X_LG = c.X_LG;
+      s.box_half = c.box_size / 2;
+      s.cyl_radius = c.radius;
+      s.cyl_half_length = c.length / 2;
       std::vector<Eigen::Vector3d> local;
       switch (c.type) {
         case kinematics::ShapeType::kBox:
@@ -238,6 +283,7 @@ CollisionScene::CollisionScene(const kinematics::HandModel& hand, const objects:
       const auto& box = s.geometry->aabb_local;
       s.p_L = c.X_LG * Eigen::Vector3d(0.5 * (box.min_ + box.max_));
       s.radius = 0.5 * (box.max_ - box.min_).norm();
+      impl_->spheres[l].push_back({s.p_L, s.radius});
       impl_->shapes[l].push_back(std::move(s));
     }
   }
@@ -253,18 +299,19 @@ bool CollisionScene::HasGeometry(int link) const {
   return link >= 0 && link < link_count() && !impl_->shapes[static_cast<std::size_t>(link)].empty();
 }
 
-bool CollisionScene::CollidesWithObject(int link, const Eigen::Isometry3d& X_WL) const {
+bool CollisionScene::CollidesWithObject(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts) const {
   fcl::CollisionRequestd request;
   for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
     if (SquaredDistanceToBox(impl_->object_box_W, X_WL * s.p_L) > s.radius * s.radius) continue;
     fcl::CollisionResultd result;
     const fcl::Transform3d X_WG = X_WL * s.X_LG;
+    if (counts != nullptr) ++counts->collide;
     if (fcl::collide(s.geometry.get(), X_WG, impl_->object.get(), impl_->X_WO, request, result) > 0) return true;
   }
   return false;
 }
 
-int CollisionScene::CollidingObstacle(int link, const Eigen::Isometry3d& X_WL) const {
+int CollisionScene::CollidingObstacle(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts) const {
   fcl::CollisionRequestd request;
   for (std::size_t o = 0; o < impl_->obstacle_geometry.size(); ++o) {
     const Obstacle& ob = impl_->obstacles[o];
@@ -281,6 +328,7 @@ int CollisionScene::CollidingObstacle(int link, const Eigen::Isometry3d& X_WL) c
       }
       fcl::CollisionResultd result;
       const fcl::Transform3d X_WG = X_WL * s.X_LG;
+      if (counts != nullptr) ++counts->collide;
       if (fcl::collide(s.geometry.get(), X_WG, impl_->obstacle_geometry[o].get(), impl_->X_W_obstacle[o], request,
                        result) > 0) {
         return static_cast<int>(o);
@@ -290,7 +338,8 @@ int CollisionScene::CollidingObstacle(int link, const Eigen::Isometry3d& X_WL) c
   return -1;
 }
 
-bool CollisionScene::LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb) const {
+bool CollisionScene::LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb,
+                                  FclQueryCounts* counts) const {
   fcl::CollisionRequestd request;
   for (const Shape& sa : impl_->shapes[static_cast<std::size_t>(a)]) {
     const fcl::Transform3d X_WGa = X_Wa * sa.X_LG;
@@ -300,20 +349,22 @@ bool CollisionScene::LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, c
       if ((X_Wb * sb.p_L - ca).squaredNorm() > r * r) continue;
       fcl::CollisionResultd result;
       const fcl::Transform3d X_WGb = X_Wb * sb.X_LG;
+      if (counts != nullptr) ++counts->collide;
       if (fcl::collide(sa.geometry.get(), X_WGa, sb.geometry.get(), X_WGb, request, result) > 0) return true;
     }
   }
   return false;
 }
 
-LinkCollision CollisionScene::Collide(int link, const Eigen::Isometry3d& X_WL) const {
+LinkCollision CollisionScene::Collide(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts) const {
   LinkCollision c;
-  c.object = CollidesWithObject(link, X_WL);
-  c.obstacle = CollidingObstacle(link, X_WL);
+  c.object = CollidesWithObject(link, X_WL, counts);
+  c.obstacle = CollidingObstacle(link, X_WL, counts);
   return c;
 }
 
-LinkObjectProximity CollisionScene::ObjectProximity(int link, const Eigen::Isometry3d& X_WL) const {
+LinkObjectProximity CollisionScene::ObjectProximity(int link, const Eigen::Isometry3d& X_WL,
+                                                    FclQueryCounts* counts) const {
   LinkObjectProximity best;
   best.distance = std::numeric_limits<double>::infinity();
   fcl::DistanceRequestd request;
@@ -322,6 +373,7 @@ LinkObjectProximity CollisionScene::ObjectProximity(int link, const Eigen::Isome
     fcl::DistanceResultd result;
     const fcl::Transform3d X_WG = X_WL * s.X_LG;
     fcl::distance(s.geometry.get(), X_WG, impl_->object.get(), impl_->X_WO, request, result);
+    if (counts != nullptr) ++counts->distance;
     const double d = std::max(0.0, result.min_distance);
     if (d < best.distance) {
       best.distance = d;
@@ -346,6 +398,74 @@ double CollisionScene::MeshSupport(int link, int shape, const Eigen::Vector3d& a
   double best = -std::numeric_limits<double>::infinity();
   for (const auto& p : s.vertices_L) best = std::max(best, a_L.dot(p));
   return best;
+}
+
+double CollisionScene::ObjectDistanceBound(int link, const Eigen::Isometry3d& X_WL, double enough,
+                                           FclQueryCounts* counts, bool narrow_phase) const {
+  if (!narrow_phase) enough = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+    const double cheap =
+        std::max(0.0, std::sqrt(SquaredDistanceToBox(impl_->object_box_W, X_WL * s.p_L)) - s.radius);
+    if (cheap >= std::min(enough, best)) {
+      best = std::min(best, cheap);
+      continue;
+    }
+    best = std::min(best, FclDistanceLowerBound(s.geometry.get(), X_WL * s.X_LG, impl_->object.get(), impl_->X_WO,
+                                                kDistanceSlack, counts));
+  }
+  return best;
+}
+
+double CollisionScene::ObstacleDistanceBound(int link, const Eigen::Isometry3d& X_WL, double enough,
+                                             FclQueryCounts* counts, bool narrow_phase) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t o = 0; o < impl_->obstacle_geometry.size(); ++o) {
+    const Obstacle& ob = impl_->obstacles[o];
+    for (const Shape& s : impl_->shapes[static_cast<std::size_t>(link)]) {
+      const Eigen::Vector3d c = X_WL * s.p_L;
+      if (ob.type == Obstacle::Type::kHalfspace) {
+        const double cheap = std::max(0.0, ob.normal_W.dot(c) - ob.offset - s.radius);
+        // Exact: the lowest point of the shape along the normal (support function), no FCL call.
+        best = std::min(best, cheap >= std::min(enough, best)
+                                  ? cheap
+                                  : std::max(0.0, -Support(s, X_WL, -ob.normal_W) - ob.offset));
+        continue;
+      }
+      const Eigen::AlignedBox3d box(-0.5 * ob.size, 0.5 * ob.size);
+      const double cheap = std::max(0.0, std::sqrt(SquaredDistanceToBox(box, ob.X_WB.inverse() * c)) - s.radius);
+      if (!narrow_phase || cheap >= std::min(enough, best)) {
+        best = std::min(best, cheap);
+        continue;
+      }
+      best = std::min(best, FclDistanceLowerBound(s.geometry.get(), X_WL * s.X_LG, impl_->obstacle_geometry[o].get(),
+                                                  impl_->X_W_obstacle[o], kDistanceSlack, counts));
+    }
+  }
+  return best;
+}
+
+double CollisionScene::LinksDistanceBound(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb,
+                                          double enough, FclQueryCounts* counts, bool narrow_phase) const {
+  if (!narrow_phase) enough = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Shape& sa : impl_->shapes[static_cast<std::size_t>(a)]) {
+    const Eigen::Vector3d ca = X_Wa * sa.p_L;
+    for (const Shape& sb : impl_->shapes[static_cast<std::size_t>(b)]) {
+      const double cheap = std::max(0.0, (X_Wb * sb.p_L - ca).norm() - sa.radius - sb.radius);
+      if (cheap >= std::min(enough, best)) {
+        best = std::min(best, cheap);
+        continue;
+      }
+      best = std::min(best, FclDistanceLowerBound(sa.geometry.get(), X_Wa * sa.X_LG, sb.geometry.get(),
+                                                  X_Wb * sb.X_LG, kDistanceSlack, counts));
+    }
+  }
+  return best;
+}
+
+const std::vector<ShapeSphere>& CollisionScene::Spheres(int link) const {
+  return impl_->spheres[static_cast<std::size_t>(link)];
 }
 
 const std::vector<Eigen::Vector3d>& CollisionScene::Probes(int link) const {

@@ -20,7 +20,13 @@ graspq_add_test(planner_tests
     closing_test.cc
     approach_test.cc
     mesh_links_test.cc
-  LIBS graspq::planner)
+    closing_advancement_test.cc
+  LIBS graspq::planner graspq::objects)
+# closing_advancement_test.cc tests the closing's internal displacement bounds (planner/src).
+target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+if(GRASPQ_SANITIZE)
+  target_compile_definitions(planner_tests PRIVATE GRASPQ_TEST_SANITIZED=1)
+endif()
 
 # End-to-end planning runs (a few seconds each in Release; test names PlannerRun.*, exclude with ctest -E PlannerRun).
 graspq_add_test(planner_run_tests

@@ -39,8 +39,29 @@
 
 namespace graspq::planner {
 
+/// How CloseHand finds the first contact of each moving link (docs/planner.md, "Closing model").
+enum class ClosingMethod {
+  /// Fixed steps (`step`, `linear_step`) tested at their ends; a colliding step is bisected.
+  kFixedStep,
+  /// Conservative advancement: steps as long as FCL distance lower bounds certify collision-free
+  /// (a link crosses free space in a few steps); the last step before a contact is bisected.
+  kConservativeAdvancement,
+};
+
+/// "fixed_step", "conservative_advancement".
+const char* ClosingMethodName(ClosingMethod method);
+
 /// Options of CloseHand.
 struct ClosingOptions {
+  /// See ClosingMethod. The fixed step stays the default: conservative advancement agrees with it but is
+  /// not faster on the bundled hands (docs/planner.md, "Closing speed").
+  ClosingMethod method = ClosingMethod::kFixedStep;
+  /// kConservativeAdvancement: also certify the step before each contact with FCL distances, so that no
+  /// link tunnels through an object part thinner than one step (slower: FCL distances to a large mesh cost
+  /// far more than collision tests). Without it, free space is certified with cheap bounds (bounding
+  /// spheres, the object's signed distance at their centres) and the last step before a contact is a
+  /// fixed step, tested at its end as in kFixedStep.
+  bool certify_near_contact = false;
   double step = 0.02;                ///< Largest revolute joint increment per step [rad], > 0.
   double linear_step = 0.001;        ///< Largest prismatic joint increment per step [m], > 0.
   int bisection_iterations = 7;      ///< Bisections of a colliding step (resolution step / 2^n), ≥ 1.
@@ -80,7 +101,8 @@ struct HandContact {
 /// Counters and timings of one CloseHand call.
 struct ClosingStats {
   int steps = 0;              ///< Closing steps taken (including bisected ones).
-  int collision_checks = 0;   ///< FCL link-vs-object/obstacle/link tests.
+  int collision_checks = 0;   ///< Link-vs-object/obstacle/link tests and distance bounds (CollisionScene calls).
+  FclQueryCounts fcl;         ///< Narrow-phase FCL calls (collide, distance) behind those tests.
   int fk_evaluations = 0;     ///< Forward-kinematics evaluations.
   double collision_seconds = 0;   ///< Time in FCL (collision, distance) and surface queries.
   double kinematics_seconds = 0;  ///< Time in forward kinematics and closing velocities.

@@ -55,6 +55,23 @@ struct LinkObjectProximity {
   Eigen::Vector3d p_W_object = Eigen::Vector3d::Zero();  ///< Nearest point on the object, world.
 };
 
+/// Counts of the narrow-phase FCL calls a query made (for benchmarks and tests; pass nullptr to skip).
+struct FclQueryCounts {
+  long long collide = 0;   ///< fcl::collide calls.
+  long long distance = 0;  ///< fcl::distance calls.
+  FclQueryCounts& operator+=(const FclQueryCounts& o) {
+    collide += o.collide;
+    distance += o.distance;
+    return *this;
+  }
+};
+
+/// A bounding sphere of one collision element of a link, in the link frame L.
+struct ShapeSphere {
+  Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  ///< Centre in L [m].
+  double radius = 0.0;                            ///< Radius [m].
+};
+
 /// Collision scene (see the file comment).
 class CollisionScene {
  public:
@@ -74,16 +91,39 @@ class CollisionScene {
   /// True if link `link` has collision geometry.
   bool HasGeometry(int link) const;
   /// What link `link` at pose X_WL intersects (object first, then obstacles in order).
-  LinkCollision Collide(int link, const Eigen::Isometry3d& X_WL) const;
+  LinkCollision Collide(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts = nullptr) const;
   /// True if link `link` at X_WL intersects the object.
-  bool CollidesWithObject(int link, const Eigen::Isometry3d& X_WL) const;
+  bool CollidesWithObject(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts = nullptr) const;
   /// Index of the first obstacle link `link` at X_WL intersects, -1 if none.
-  int CollidingObstacle(int link, const Eigen::Isometry3d& X_WL) const;
+  int CollidingObstacle(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts = nullptr) const;
   /// True if the geometries of links a (at X_Wa) and b (at X_Wb) intersect (false if either has none).
-  bool LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb) const;
+  bool LinksCollide(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb,
+                    FclQueryCounts* counts = nullptr) const;
   /// Distance from link `link` at X_WL to the object with the nearest points (FCL distance over the
   /// link's shapes; 0 and unspecified points when intersecting). Precondition: HasGeometry(link).
-  LinkObjectProximity ObjectProximity(int link, const Eigen::Isometry3d& X_WL) const;
+  LinkObjectProximity ObjectProximity(int link, const Eigen::Isometry3d& X_WL, FclQueryCounts* counts = nullptr) const;
+
+  /// Lazy distance queries for conservative advancement. Each returns a lower bound L [m] on the distance
+  /// between link `link` at X_WL and the named geometry, with L ≥ 0, such that either L ≥ `enough` or L is
+  /// the narrow-phase distance (0 when the geometries intersect). The cheap bound of a shape (its
+  /// bounding sphere against the object's bounding box, the half-space's plane or the box obstacle; two
+  /// bounding spheres for link pairs) is used when it is at least `enough`; otherwise FCL's distance,
+  /// less `kDistanceSlack` for the GJK tolerance, is computed (half-spaces: exact, from the shape's
+  /// support function). `enough` = +inf always gives the narrow-phase distance. With narrow_phase = false
+  /// only the cheap bounds are used (half-spaces stay exact): then L is just a lower bound.
+  /// Object (the object's BVH at X_WO).
+  double ObjectDistanceBound(int link, const Eigen::Isometry3d& X_WL, double enough,
+                             FclQueryCounts* counts = nullptr, bool narrow_phase = true) const;
+  /// Nearest obstacle (+inf without obstacles).
+  double ObstacleDistanceBound(int link, const Eigen::Isometry3d& X_WL, double enough,
+                               FclQueryCounts* counts = nullptr, bool narrow_phase = true) const;
+  /// Links a (at X_Wa) and b (at X_Wb) (+inf if either has no geometry).
+  double LinksDistanceBound(int a, const Eigen::Isometry3d& X_Wa, int b, const Eigen::Isometry3d& X_Wb,
+                            double enough, FclQueryCounts* counts = nullptr, bool narrow_phase = true) const;
+  /// Margin subtracted from FCL's distances so that they are lower bounds (GJK tolerance) [m].
+  static constexpr double kDistanceSlack = 1e-5;
+  /// Bounding spheres of link `link`'s collision elements, in its frame (empty without geometry).
+  const std::vector<ShapeSphere>& Spheres(int link) const;
   /// Broad phase: false if link `link` at X_WL is certainly farther than `distance` [m] from the object
   /// (bounding spheres of its shapes vs the object's bounding box); true means "maybe".
   bool MaybeWithin(int link, const Eigen::Isometry3d& X_WL, double distance) const;
