@@ -5,12 +5,16 @@
 /// and its limits. In short:
 ///  1. Pre-shape check: a link that already intersects the object or an obstacle rejects the pre-shape
 ///     (self-collisions present in the pre-shape are ignored from then on).
-///  2. Closing: the wrist and the object are fixed. Each step moves the joints along the hand's closing
-///     velocity (kinematics::ClosingVelocity: Σ closing_sign·ratios over the actuators, restricted to
-///     unblocked joints) scaled so that no revolute joint moves more than `step` and no prismatic joint
-///     more than `linear_step`. If a moving link would intersect the
+///  2. Closing: the wrist and the object are fixed. The joints move along the hand's closing velocity
+///     (kinematics::ClosingVelocity: Σ closing_sign·ratios over the actuators, restricted to unblocked
+///     joints); one fixed step is scaled so that no revolute joint moves more than `step` and no prismatic
+///     joint more than `linear_step`. `method` says how the first contact is found: kFixedStep tests the
+///     end of every fixed step; kConservativeAdvancement takes steps as long as distance lower bounds and
+///     displacement bounds certify them collision-free (planner/src/link_motion_bound.h), then the fixed
+///     step before the contact. If a moving link would intersect the
 ///     object, an obstacle or another link (self-collision pairs), the step is bisected to the last
-///     collision-free fraction, and the coordinates that move the hit link are blocked: the link stops,
+///     collision-free fraction (resolution step/2^bisection_iterations in both methods), and the coordinates
+///     that move the hit link are blocked: the link stops,
 ///     the joints distal to it keep closing (adaptive underactuated wrapping; a non-adaptive actuator
 ///     stops entirely, as ClosingVelocity defines). Joints stop at their limits.
 ///     Rigid couplings (non-adaptive actuators, e.g. the two mimic jaws of a parallel gripper) would stop
