@@ -5,12 +5,16 @@
 /// and its limits. In short:
 ///  1. Pre-shape check: a link that already intersects the object or an obstacle rejects the pre-shape
 ///     (self-collisions present in the pre-shape are ignored from then on).
-///  2. Closing: the wrist and the object are fixed. Each step moves the joints along the hand's closing
-///     velocity (kinematics::ClosingVelocity: Σ closing_sign·ratios over the actuators, restricted to
-///     unblocked joints) scaled so that no revolute joint moves more than `step` and no prismatic joint
-///     more than `linear_step`. If a moving link would intersect the
+///  2. Closing: the wrist and the object are fixed. The joints move along the hand's closing velocity
+///     (kinematics::ClosingVelocity: Σ closing_sign·ratios over the actuators, restricted to unblocked
+///     joints); one fixed step is scaled so that no revolute joint moves more than `step` and no prismatic
+///     joint more than `linear_step`. `method` says how the first contact is found: kFixedStep tests the
+///     end of every fixed step; kConservativeAdvancement takes steps as long as distance lower bounds and
+///     displacement bounds certify them collision-free (planner/src/link_motion_bound.h), then the fixed
+///     step before the contact. If a moving link would intersect the
 ///     object, an obstacle or another link (self-collision pairs), the step is bisected to the last
-///     collision-free fraction, and the coordinates that move the hit link are blocked: the link stops,
+///     collision-free fraction (resolution step/2^bisection_iterations in both methods), and the coordinates
+///     that move the hit link are blocked: the link stops,
 ///     the joints distal to it keep closing (adaptive underactuated wrapping; a non-adaptive actuator
 ///     stops entirely, as ClosingVelocity defines). Joints stop at their limits.
 ///     Rigid couplings (non-adaptive actuators, e.g. the two mimic jaws of a parallel gripper) would stop
@@ -39,8 +43,29 @@
 
 namespace graspq::planner {
 
+/// How CloseHand finds the first contact of each moving link (docs/planner.md, "Closing model").
+enum class ClosingMethod {
+  /// Fixed steps (`step`, `linear_step`) tested at their ends; a colliding step is bisected.
+  kFixedStep,
+  /// Conservative advancement: steps as long as FCL distance lower bounds certify collision-free
+  /// (a link crosses free space in a few steps); the last step before a contact is bisected.
+  kConservativeAdvancement,
+};
+
+/// "fixed_step", "conservative_advancement".
+const char* ClosingMethodName(ClosingMethod method);
+
 /// Options of CloseHand.
 struct ClosingOptions {
+  /// See ClosingMethod. The fixed step stays the default: conservative advancement agrees with it but is
+  /// not faster on the bundled hands (docs/planner.md, "Closing speed").
+  ClosingMethod method = ClosingMethod::kFixedStep;
+  /// kConservativeAdvancement: also certify the step before each contact with FCL distances, so that no
+  /// link tunnels through an object part thinner than one step (slower: FCL distances to a large mesh cost
+  /// far more than collision tests). Without it, free space is certified with cheap bounds (bounding
+  /// spheres, the object's signed distance at their centres) and the last step before a contact is a
+  /// fixed step, tested at its end as in kFixedStep.
+  bool certify_near_contact = false;
   double step = 0.02;                ///< Largest revolute joint increment per step [rad], > 0.
   double linear_step = 0.001;        ///< Largest prismatic joint increment per step [m], > 0.
   int bisection_iterations = 7;      ///< Bisections of a colliding step (resolution step / 2^n), ≥ 1.
@@ -80,7 +105,8 @@ struct HandContact {
 /// Counters and timings of one CloseHand call.
 struct ClosingStats {
   int steps = 0;              ///< Closing steps taken (including bisected ones).
-  int collision_checks = 0;   ///< FCL link-vs-object/obstacle/link tests.
+  int collision_checks = 0;   ///< Link-vs-object/obstacle/link tests and distance bounds (CollisionScene calls).
+  FclQueryCounts fcl;         ///< Narrow-phase FCL calls (collide, distance) behind those tests.
   int fk_evaluations = 0;     ///< Forward-kinematics evaluations.
   double collision_seconds = 0;   ///< Time in FCL (collision, distance) and surface queries.
   double kinematics_seconds = 0;  ///< Time in forward kinematics and closing velocities.
