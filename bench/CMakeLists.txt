@@ -13,6 +13,15 @@ graspq_add_bench(bench_quality SOURCES quality_bench.cc LIBS graspq::quality)
 graspq_add_bench(bench_objects SOURCES objects_bench.cc LIBS graspq::objects)
 graspq_add_bench(bench_kinematics SOURCES kinematics_bench.cc LIBS graspq::kinematics)
 graspq_add_bench(bench_planner SOURCES planner_bench.cc LIBS graspq::planner)
+# CGAL's bunny and elephant (Debian's libcgal-demo data) for BM_PlanYield, extracted once into the build tree.
+set(GRASPQ_BENCH_CGAL_TAR "/usr/share/doc/libcgal-dev/data.tar.gz")
+set(GRASPQ_BENCH_CGAL_DIR "${CMAKE_CURRENT_BINARY_DIR}/cgal_data")
+if(EXISTS "${GRASPQ_BENCH_CGAL_TAR}" AND NOT EXISTS "${GRASPQ_BENCH_CGAL_DIR}/data/meshes/elephant.off")
+  file(MAKE_DIRECTORY "${GRASPQ_BENCH_CGAL_DIR}")
+  execute_process(COMMAND tar xzf "${GRASPQ_BENCH_CGAL_TAR}" data/meshes/bunny00.off data/meshes/elephant.off
+                  WORKING_DIRECTORY "${GRASPQ_BENCH_CGAL_DIR}")
+endif()
+target_compile_definitions(bench_planner PRIVATE GRASPQ_CGAL_MESH_DIR="${GRASPQ_BENCH_CGAL_DIR}/data/meshes")
 graspq_add_bench(bench_robustness SOURCES robustness_bench.cc LIBS graspq::quality nlohmann_json::nlohmann_json)
 graspq_add_bench(bench_uncertainty SOURCES uncertainty_bench.cc LIBS graspq::quality)
 # `graspq dataset plan` vs a loop of `graspq plan` processes (runs the graspq binary).

@@ -1,11 +1,17 @@
 // Planner benchmarks: candidates evaluated per second (closing with FCL, kinematics, quality) vs mesh size
-// and hand, with the split of the time between the three; thread scaling of a whole PlanGrasps run.
+// and hand, with the split of the time between the three; thread scaling of a whole PlanGrasps run; the
+// planner's yield (distinct force-closure grasps per second) on real meshes, per hand, sampler and thread
+// count (BM_PlanYield), and the best Q_U at a fixed time budget (BM_PlanTimeBudget).
 //
 //   build/bench/bench_planner                          # everything
 //   build/bench/bench_planner --benchmark_filter=Evaluate
+//   build/bench/bench_planner --benchmark_filter=PlanYield
+//   GRASPQ_BENCH_PLAN_SAMPLES=1000 build/bench/bench_planner --benchmark_filter=PlanYield   # longer runs
+//   GRASPQ_BENCH_PLAN_TIME=10 build/bench/bench_planner --benchmark_filter=PlanTimeBudget  # issue 17's 10 s
 //
 // Counters: candidates/s (wall), closing/kinematics/quality = fractions of the evaluation time spent in
 // FCL + surface queries, FK + Jacobians + grasp model, and the objective (Q_U with early rejection).
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -13,6 +19,7 @@
 #include <benchmark/benchmark.h>
 
 #include "graspq/kinematics/urdf_loader.h"
+#include "graspq/objects/object_model.h"
 #include "graspq/objects/primitives.h"
 #include "graspq/planner/planner.h"
 
@@ -102,5 +109,144 @@ void BM_PlanThreads(benchmark::State& state) {
   state.counters["candidates/s"] = rate / runs;
 }
 BENCHMARK(BM_PlanThreads)->Arg(1)->Arg(2)->ArgNames({"threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---- Yield on real meshes ----
+
+const char* const kYieldHands[] = {"adaptive_gripper_3f", "barrett_like", "anthropomorphic20"};
+
+const kinematics::HandModel& NamedHand(int index) {
+  static std::map<int, std::unique_ptr<kinematics::HandModel>> cache;
+  auto& h = cache[index];
+  if (!h) {
+    const std::string name = kYieldHands[index];
+    h = std::make_unique<kinematics::HandModel>(
+        kinematics::LoadHand(std::string(GRASPQ_DATA_DIR) + "/hands/" + name + "/" + name + ".urdf"));
+  }
+  return *h;
+}
+
+/// 0: CGAL's bunny00.off (75k triangles), 1: the bundled mug (2.7k), 2: CGAL's elephant.off (5.6k); the CGAL
+/// meshes span ~1 unit and are scaled by 0.15 (a 15 cm bunny, as in issue 17). nullptr if the file is missing.
+const objects::ObjectModel* RealObject(int index) {
+  static std::map<int, std::unique_ptr<objects::ObjectModel>> cache;
+  auto& o = cache[index];
+  if (!o) {
+    objects::LoadOptions lo;
+    lo.repair.check_self_intersections = false;  // scanned meshes; keeps the set-up short
+    std::string path;
+    if (index == 1) {
+      path = std::string(GRASPQ_DATA_DIR) + "/objects/mug.obj";
+    } else {
+      lo.scale = 0.15;
+      path = std::string(GRASPQ_CGAL_MESH_DIR) + (index == 0 ? "/bunny00.off" : "/elephant.off");
+    }
+    try {
+      o = std::make_unique<objects::ObjectModel>(objects::LoadObject(path, lo));
+    } catch (const std::exception&) {
+      return nullptr;
+    }
+  }
+  return o.get();
+}
+
+int EnvInt(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && std::atoi(v) > 0 ? std::atoi(v) : fallback;
+}
+
+double EnvDouble(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && std::atof(v) > 0 ? std::atof(v) : fallback;
+}
+
+/// Options of the yield runs: objective Q_U, paper force limits (the defaults), no refinement, no approach;
+/// sampler 0: PlacementMode::kRetreat (the sampler before issue 17), 1: kClearance (the default).
+planner::PlannerOptions YieldOptions(int threads, int sampler) {
+  planner::PlannerOptions options;
+  options.threads = threads;
+  options.refinement.enabled = false;
+  options.approach.enabled = false;
+  options.placement = sampler == 0 ? planner::PlacementMode::kRetreat : planner::PlacementMode::kClearance;
+  return options;
+}
+
+void ReportSummary(const planner::PlanResult& r, benchmark::State& state) {
+  const planner::PlanSummary& s = r.summary;
+  state.counters["samples"] = static_cast<double>(s.samples);
+  state.counters["samples/s"] = s.evaluations_per_second;
+  state.counters["dfc"] = static_cast<double>(s.distinct_force_closure);
+  state.counters["dfc/s"] = s.distinct_force_closure_per_second;
+  state.counters["fc"] = static_cast<double>(s.force_closure);
+  state.counters["best_qu"] = r.grasps.empty() ? 0.0 : r.grasps.front().score;
+  const double n = s.samples > 0 ? static_cast<double>(s.samples) : 1.0;
+  for (const auto& [reason, count] : s.rejections) state.counters["r_" + reason] = static_cast<double>(count) / n;
+  const double total = s.times.sampling + s.times.preshape + s.times.closing + s.times.kinematics + s.times.quality;
+  if (total > 0) {
+    state.counters["t_sampling"] = s.times.sampling / total;
+    state.counters["t_preshape"] = s.times.preshape / total;
+    state.counters["t_closing"] = s.times.closing / total;
+    state.counters["t_kinematics"] = s.times.kinematics / total;
+    state.counters["t_quality"] = s.times.quality / total;
+  }
+}
+
+// Args: {object, hand, threads, sampler}. One PlanGrasps run of GRASPQ_BENCH_PLAN_SAMPLES samples (default 200),
+// objective Q_U, no refinement or approach check. Counters: samples/s and dfc/s (distinct force-closure grasps
+// per second of sampling wall time, PlanSummary), dfc and fc counts (deterministic: the same for 1 and 2
+// threads), best_qu, r_<reason> = fraction of the samples rejected for that reason, t_<phase> = share of the
+// summed thread time.
+void BM_PlanYield(benchmark::State& state) {
+  const objects::ObjectModel* object = RealObject(static_cast<int>(state.range(0)));
+  if (object == nullptr) {
+    state.SkipWithError("mesh not found (libcgal-demo's data.tar.gz, extracted by bench/CMakeLists.txt)");
+    return;
+  }
+  const auto& hand = NamedHand(static_cast<int>(state.range(1)));
+  planner::PlannerOptions options = YieldOptions(static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
+  options.max_samples = EnvInt("GRASPQ_BENCH_PLAN_SAMPLES", 200);
+  options.time_limit = 3600;
+  const planner::PlanningScene scene = planner::ObjectOnTable(*object, 0.0);
+  planner::PlanResult r;
+  for (auto _ : state) {
+    r = planner::PlanGrasps(hand, *object, scene, options);
+    benchmark::DoNotOptimize(r.grasps.size());
+  }
+  ReportSummary(r, state);
+}
+BENCHMARK(BM_PlanYield)
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {1, 2}, {0, 1}})
+    ->ArgNames({"object", "hand", "threads", "sampler"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+// Args: {object, hand, sampler}. A full PlanGrasps run (refinement on, no approach check) with a time budget of
+// GRASPQ_BENCH_PLAN_TIME seconds (default 1) and no binding sample budget, 2 threads: best_qu is the best Q_U
+// found in that time (issue 17: at 10 s it must not be lower than with the old sampler).
+void BM_PlanTimeBudget(benchmark::State& state) {
+  const objects::ObjectModel* object = RealObject(static_cast<int>(state.range(0)));
+  if (object == nullptr) {
+    state.SkipWithError("mesh not found (libcgal-demo's data.tar.gz, extracted by bench/CMakeLists.txt)");
+    return;
+  }
+  const auto& hand = NamedHand(static_cast<int>(state.range(1)));
+  planner::PlannerOptions options = YieldOptions(2, static_cast<int>(state.range(2)));
+  options.refinement.enabled = true;
+  options.max_samples = 100000000;
+  options.time_limit = EnvDouble("GRASPQ_BENCH_PLAN_TIME", 1.0);
+  const planner::PlanningScene scene = planner::ObjectOnTable(*object, 0.0);
+  planner::PlanResult r;
+  for (auto _ : state) {
+    r = planner::PlanGrasps(hand, *object, scene, options);
+    benchmark::DoNotOptimize(r.grasps.size());
+  }
+  ReportSummary(r, state);
+}
+BENCHMARK(BM_PlanTimeBudget)
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1}})
+    ->ArgNames({"object", "hand", "sampler"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace

@@ -3,6 +3,7 @@ graspq_add_library(planner
   SOURCES
     src/approach.cc
     src/backend.cc
+    src/clearance.cc
     src/closing.cc
     src/collision.cc
     src/planner.cc

@@ -153,6 +153,10 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--preshape", a->request.preshape, "auto (synergies if the hand has them), actuators, or a synergy basis");
   cmd->add_option("--synergies", a->request.synergies, "Synergies of a synergy pre-shape (nz; 0 = min(2, basis columns))")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--placement", a->request.placement,
+                  "How sampled pre-grasps are made collision-free: clearance (default: the open hand comes in along "
+                  "its approach axis to the first touch, then backs off a little) or retreat (before issue 17)")
+      ->check(CLI::IsMember({"clearance", "retreat"}));
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
   AddPackagePathOption(*cmd, &a->package_path);
   cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "

@@ -27,6 +27,7 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   options.approach.enabled = r.approach;
   options.preshape.mode = r.preshape;
   options.preshape.synergies = r.synergies;
+  options.placement = planner::ParsePlacementMode(r.placement);
   options.Validate();
   return options;
 }

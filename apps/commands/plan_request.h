@@ -38,6 +38,9 @@ struct PlanRequest {
   bool approach = true;          ///< OMPL approach check
   std::string preshape = "auto"; ///< auto, actuators, or a synergy basis name
   int synergies = 0;             ///< nz of a synergy pre-shape (0: min(2, basis columns))
+  /// How sampled pre-grasps are made collision-free: "clearance" (default) or "retreat" (before issue 17);
+  /// planner::PlacementMode.
+  std::string placement = "clearance";
 };
 
 /// The planner options of a request, validated (throws InputError naming the option).

@@ -26,23 +26,11 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // Seed streams of DeriveSeed.
 constexpr std::uint64_t kStreamSample = 0;
 constexpr std::uint64_t kStreamApproach = 2;
+constexpr std::uint64_t kStreamRedraw = 100;  // + attempt: redraws of the clearance placement
+constexpr std::uint64_t kStreamMargin = 200;  // + attempt: its margins
 
-/// Support of a collision shape (in frame L) along the unit direction a_L: max over the shape of a·p.
-/// `mesh_support` is the support of a mesh element (from its loaded vertices), NaN if unknown.
-double ShapeSupport(const kinematics::CollisionShape& s, const Eigen::Vector3d& a_L, double mesh_support) {
-  const Eigen::Vector3d a_G = s.X_LG.linear().transpose() * a_L;
-  const double c = s.X_LG.translation().dot(a_L);
-  switch (s.type) {
-    case kinematics::ShapeType::kBox: return c + 0.5 * s.box_size.cwiseProduct(a_G.cwiseAbs()).sum();
-    case kinematics::ShapeType::kSphere: return c + s.radius;
-    case kinematics::ShapeType::kCylinder: {
-      const double az = std::abs(a_G.z());
-      return c + s.radius * std::sqrt(std::max(0.0, 1 - az * az)) + 0.5 * s.length * az;
-    }
-    case kinematics::ShapeType::kMesh: return std::isnan(mesh_support) ? c : mesh_support;
-  }
-  return c;
-}
+/// A uniform number in (0, 1) from a 32-bit seed.
+double Uniform01(std::uint32_t seed) { return (static_cast<double>(seed) + 0.5) / 4294967296.0; }
 
 double MeshSupportOf(const CollisionScene* collision, int link, int shape, const Eigen::Vector3d& a_L) {
   return collision != nullptr ? collision->MeshSupport(link, shape, a_L) : std::numeric_limits<double>::quiet_NaN();
@@ -92,6 +80,7 @@ void PlannerOptions::Validate() const {
   GRASPQ_THROW_UNLESS(std::isfinite(retreat_step) && retreat_step >= 0, "retreat_step must be >= 0 [m], got ",
                       retreat_step);
   GRASPQ_THROW_UNLESS(batch_size >= 1, "batch_size must be >= 1, got ", batch_size);
+  placement_options.Validate();
   GRASPQ_THROW_UNLESS(std::isfinite(distinct_distance) && distinct_distance >= 0,
                       "distinct_distance must be >= 0 [m], got ", distinct_distance);
   GRASPQ_THROW_UNLESS(std::isfinite(distinct_angle_scale) && distinct_angle_scale >= 0,
@@ -169,8 +158,10 @@ struct PlanningContext::Impl {
   std::unique_ptr<CollisionScene> collision;
   std::unique_ptr<PreshapeModel> preshape;
   std::unique_ptr<GraspSearchSpace> space;
+  std::unique_ptr<HandClearance> clearance;
   ApproachFrame frame;
   double reach = 0;
+  double max_backoff = 0;  // resolved placement_options.max_backoff
 };
 
 PlanningContext::PlanningContext(const kinematics::HandModel& hand, const objects::ObjectModel& object,
@@ -185,6 +176,9 @@ PlanningContext::PlanningContext(const kinematics::HandModel& hand, const object
   impl_->collision = std::make_unique<CollisionScene>(hand, object, scene.X_WO, scene.obstacles);
   impl_->preshape = std::make_unique<PreshapeModel>(hand, options.preshape);
   impl_->frame = HandApproachFrame(hand, &impl_->reach, impl_->collision.get());
+  impl_->clearance = std::make_unique<HandClearance>(hand, object, *impl_->collision);
+  impl_->max_backoff = options.placement_options.max_backoff >= 0 ? options.placement_options.max_backoff
+                                                                  : std::max(impl_->reach, 1e-3);
   SamplerOptions sampler = options.sampler;
   if (options.auto_standoff) {
     sampler.standoff_min = 0.0;
@@ -210,13 +204,35 @@ PlanningContext::~PlanningContext() = default;
 PlanningContext::PlanningContext(PlanningContext&&) noexcept = default;
 
 GraspSample PlanningContext::Sample(std::uint64_t index) const {
-  return impl_->space->Sample(DeriveSeed(impl_->options.seed, index, kStreamSample));
+  const Impl& c = *impl_;
+  GraspSample s = c.space->Sample(DeriveSeed(c.options.seed, index, kStreamSample));
+  if (c.options.placement != PlacementMode::kClearance) return s;
+  const PlacementOptions& po = c.options.placement_options;
+  kinematics::LinkPoses X_H;
+  for (int attempt = 0; attempt < po.attempts; ++attempt) {
+    if (attempt > 0) {
+      s = c.space->Sample(DeriveSeed(c.options.seed, index, kStreamRedraw + static_cast<std::uint64_t>(attempt)));
+    }
+    const double u = Uniform01(DeriveSeed(c.options.seed, index, kStreamMargin + static_cast<std::uint64_t>(attempt)));
+    const double margin = po.margin_min + u * (po.margin_max - po.margin_min);
+    kinematics::ForwardKinematics(*c.hand, Eigen::Isometry3d::Identity(), c.preshape->JointValues(s.activation), &X_H);
+    const Placement p = c.clearance->Place(s.X_WH, X_H, s.X_WH.linear() * c.frame.a_H, margin, c.max_backoff, po);
+    if (p.status == PlacementStatus::kPlaced) {
+      s.X_WH = p.X_WH;
+      s.clear = true;
+      return s;
+    }
+  }
+  s.placement_failed = true;
+  return s;
 }
 const GraspSearchSpace& PlanningContext::space() const { return *impl_->space; }
 const CollisionScene& PlanningContext::collision() const { return *impl_->collision; }
 const PreshapeModel& PlanningContext::preshape() const { return *impl_->preshape; }
 const ApproachFrame& PlanningContext::approach_frame() const { return impl_->frame; }
 double PlanningContext::reach() const { return impl_->reach; }
+const HandClearance& PlanningContext::clearance() const { return *impl_->clearance; }
+double PlanningContext::placement_max_backoff() const { return impl_->max_backoff; }
 
 CandidateEvaluation PlanningContext::Evaluate(const GraspSample& sample, double threshold) const {
   CandidateEvaluation e;
@@ -236,7 +252,14 @@ void PlanningContext::EvaluateInto(double threshold, CandidateEvaluation* out) c
   CandidateEvaluation& e = *out;
   const GraspSample sample = e.sample;
   const Eigen::VectorXd q_pre = c.preshape->JointValues(sample.activation);
-  if (c.options.retreat_step > 0) {
+  if (sample.placement_failed) {
+    e.closing.q_preshape = q_pre;
+    e.closing.q = q_pre;
+    e.closing.X_WH = sample.X_WH;
+    e.rejection = kRejectNoClearPlacement;
+    return;
+  }
+  if (c.options.retreat_step > 0 && !sample.clear) {
     // Move back along the approach axis until the hand is free of the object (obstacles: CloseHand rejects).
     auto t0 = Clock::now();
     kinematics::LinkPoses Xh;
@@ -265,7 +288,7 @@ void PlanningContext::EvaluateInto(double threshold, CandidateEvaluation* out) c
         }
       }
       if (!free) {
-        e.times.closing += Since(t0);
+        e.times.preshape += Since(t0);
         e.closing.status = ClosingStatus::kPreshapeHitsObject;
         e.closing.q_preshape = q_pre;
         e.closing.q = q_pre;
@@ -274,7 +297,7 @@ void PlanningContext::EvaluateInto(double threshold, CandidateEvaluation* out) c
         return;
       }
     }
-    e.times.closing += Since(t0);
+    e.times.preshape += Since(t0);
   }
   e.closing = CloseHand(*c.hand, *c.object, *c.collision, e.sample.X_WH, q_pre, c.options.closing);
   e.times.closing += e.closing.stats.collision_seconds;
@@ -360,6 +383,8 @@ void CountForceClosure(const Eigen::Isometry3d& X_WH, const PlannerOptions& o, s
 
 GraspSample Perturb(const GraspSample& s, const Eigen::VectorXd& x) {
   GraspSample p = s;
+  p.clear = false;  // the perturbed hand may intersect the object: the retreat applies
+  p.placement_failed = false;
   p.X_WH.translation() += x.head<3>();
   const Eigen::Vector3d w = x.segment<3>(3);
   const double angle = w.norm();
@@ -415,7 +440,11 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
     ParallelFor(count, threads, [&](std::size_t i, int) {
       Entry& e = results[i];
       e.index = start + i;
-      e.eval = ctx.Evaluate(ctx.Sample(e.index), threshold);
+      const auto t_draw = Clock::now();
+      const GraspSample drawn = ctx.Sample(e.index);
+      const double draw_seconds = Since(t_draw);
+      e.eval = ctx.Evaluate(drawn, threshold);
+      e.eval.times.sampling += draw_seconds;
       e.sample = e.eval.sample;
       e.score = e.eval.rejection.empty() ? e.eval.value.score : 0.0;
     });

@@ -170,6 +170,21 @@ TEST(PlanCli, NoForceClosureIsReportedWithStatisticsAndExitZero) {
   EXPECT_FALSE(doc["summary"]["rejections"].empty());
 }
 
+TEST(PlanCli, PlacementIsRecordedAndTheRetreatSamplerStaysSelectable) {
+  const auto clear = RunCli(kJawOnBox + " --no-approach --no-refine");
+  ASSERT_EQ(clear.exit_code, 0) << clear.err;
+  const json c = json::parse(clear.out);
+  EXPECT_EQ(c["options"]["placement"], "clearance");
+  EXPECT_EQ(c["summary"]["rejections"].count("preshape_hits_obstacle"), 0u);  // clear of the table by construction
+  EXPECT_TRUE(c["summary"]["timings_s"].contains("sampling_thread_sum"));
+  const auto retreat = RunCli(kJawOnBox + " --no-approach --no-refine --placement retreat");
+  ASSERT_EQ(retreat.exit_code, 0) << retreat.err;
+  EXPECT_EQ(json::parse(retreat.out)["options"]["placement"], "retreat");
+  const auto bad = RunCli(kJawOnBox + " --placement sideways");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--placement"), std::string::npos) << bad.err;
+}
+
 TEST(PlanCli, TableFormatListsTheGrasps) {
   const auto r = RunCli(kJawOnBox + " --format table");
   ASSERT_EQ(r.exit_code, 0) << r.err;

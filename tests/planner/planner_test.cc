@@ -126,6 +126,31 @@ TEST(PlannerRun, ParallelJawOnBoxFindsForceClosureAndIsDeterministicAcrossThread
   EXPECT_EQ(PlanGrasps(hand, box, scene, o).summary.distinct_force_closure, 1u);
 }
 
+TEST(PlannerRun, ClearancePlacementYieldsAtLeastTheRetreatsDistinctForceClosureGrasps) {
+  // Issue 17's yield, as counts on a fixed small case (not wall clock): the clearance placement (default)
+  // against the retreat sampler, same seed and budget. The clearance sampler never hands the closing a
+  // pre-shape in the object or the table, and is the same on 1 and 2 threads.
+  const auto hand = BundledHand("anthropomorphic20");
+  const auto mug = objects::MakeMug();
+  const PlanningScene scene = ObjectOnTable(mug, 0.0);
+  PlannerOptions o = SmallBudget(96, 1);
+  o.refinement.enabled = false;
+  o.approach.enabled = false;
+  const PlanResult clear = PlanGrasps(hand, mug, scene, o);
+  o.placement = PlacementMode::kRetreat;
+  const PlanResult retreat = PlanGrasps(hand, mug, scene, o);
+  EXPECT_GE(clear.summary.distinct_force_closure, retreat.summary.distinct_force_closure);
+  EXPECT_GE(clear.summary.distinct_force_closure, 4u);
+  EXPECT_EQ(clear.summary.rejections.count("preshape_hits_object"), 0u);
+  EXPECT_EQ(clear.summary.rejections.count("preshape_hits_obstacle"), 0u);
+  EXPECT_GT(retreat.summary.rejections.count("preshape_hits_obstacle"), 0u);  // what the placement avoids
+  o.placement = PlacementMode::kClearance;
+  o.threads = 1;
+  const PlanResult one = PlanGrasps(hand, mug, scene, o);
+  ExpectSameGrasps(one, clear);
+  EXPECT_EQ(one.summary.distinct_force_closure, clear.summary.distinct_force_closure);
+}
+
 TEST(PlannerRun, AFailingCandidateEvaluationStaysLocalAndIsKeptForAReproducer) {
   // Fault injection: every candidate with an odd number of contacts throws before its objective, as a
   // qhull or solver failure would. The run goes on; the failures are data, deterministic across threads.

@@ -27,6 +27,7 @@
 #include "graspq/kinematics/hand_model.h"
 #include "graspq/objects/object_model.h"
 #include "graspq/planner/approach.h"
+#include "graspq/planner/clearance.h"
 #include "graspq/planner/closing.h"
 #include "graspq/planner/collision.h"
 #include "graspq/planner/preshape.h"
@@ -73,8 +74,15 @@ struct PlannerOptions {
   /// Sampler: approach ratio, stand-off range (standoff_max < 0: the hand's reach, see docs), cone.
   SamplerOptions sampler;
   bool auto_standoff = true;       ///< Use [0, reach] of the hand as stand-off range (reach from its geometry).
-  /// A sampled pre-grasp whose hand intersects the object is moved back along the approach axis in steps of
-  /// `retreat_step` until it is free, by at most the hand's reach (else it is rejected). 0 disables it.
+  /// How a sampled pre-grasp is made collision-free (clearance.h): kClearance (default: the open hand is
+  /// lifted out of the table exactly, backed off the object by bisection or brought in to its first touch by
+  /// conservative advancement, then stands off by a margin in [placement_options.margin_min, margin_max]) or
+  /// kRetreat (the sampler up to issue 17: `retreat_step` steps, pre-shapes in the table rejected by the closing).
+  PlacementMode placement = PlacementMode::kClearance;
+  PlacementOptions placement_options;
+  /// A pre-grasp whose hand intersects the object (kRetreat samples, refinement perturbations) is moved back
+  /// along the approach axis in steps of `retreat_step` until it is free, by at most the hand's reach (else it
+  /// is rejected). 0 disables it.
   double retreat_step = 0.005;
   PreshapeOptions preshape;
   ClosingOptions closing;
@@ -91,13 +99,17 @@ struct PlannerOptions {
   void Validate() const;
 };
 
-/// Per-phase timings [s]. closing/kinematics/quality are summed over worker threads (CPU-like).
+/// Per-phase timings [s], summed over worker threads (CPU-like).
 struct PhaseTimes {
-  double closing = 0;     ///< FCL collision and distance queries, surface queries.
+  double sampling = 0;    ///< Drawing candidates, including the clearance placement's FK and FCL distances.
+  double preshape = 0;    ///< The planner's pre-shape check before closing (the retreat's FCL tests).
+  double closing = 0;     ///< CloseHand's FCL collision and distance queries (its own pre-shape check too), surface queries.
   double kinematics = 0;  ///< Forward kinematics, closing velocities, Jacobians, grasp model assembly.
   double quality = 0;     ///< Objective and measures.
   /// Component-wise sum.
   PhaseTimes& operator+=(const PhaseTimes& o) {
+    sampling += o.sampling;
+    preshape += o.preshape;
     closing += o.closing;
     kinematics += o.kinematics;
     quality += o.quality;
@@ -137,6 +149,8 @@ const char* PlanStatusName(PlanStatus status);
 /// Rejection reason (CandidateEvaluation::rejection, PlanSummary::rejections) of a candidate whose
 /// evaluation threw (a qhull or solver failure, an InternalError): the failure stays local to it.
 inline constexpr const char* kRejectNumericalFailure = "numerical_failure";
+/// Rejection reason of a candidate the clearance placement gave up on (GraspSample::placement_failed).
+inline constexpr const char* kRejectNoClearPlacement = "no_clear_placement";
 
 /// A candidate whose evaluation threw. The run went on without it; enough is kept to reproduce it.
 struct CandidateFailure {
@@ -251,7 +265,9 @@ class PlanningContext {
   /// failure: an exception from the closing, the model or the objective becomes rejection
   /// kRejectNumericalFailure with `error` set (and `model` when it was built).
   CandidateEvaluation Evaluate(const GraspSample& sample, double threshold = 0.0) const;
-  /// Draws candidate `index` of the run (seeded with DeriveSeed(options.seed, index)).
+  /// Draws candidate `index` of the run (seeded with DeriveSeed(options.seed, index)); with
+  /// PlacementMode::kClearance also places it (clear = true) or, after placement_options.attempts draws,
+  /// gives up (placement_failed = true). Deterministic: a function of (options, index) only.
   GraspSample Sample(std::uint64_t index) const;
   /// The search space.
   const GraspSearchSpace& space() const;
@@ -263,6 +279,10 @@ class PlanningContext {
   const ApproachFrame& approach_frame() const;
   /// The hand's reach [m].
   double reach() const;
+  /// The clearance queries of the scene's hand.
+  const HandClearance& clearance() const;
+  /// The resolved largest placement back-off [m] (placement_options.max_backoff, or the reach when < 0).
+  double placement_max_backoff() const;
 
  private:
   friend PlanResult PlanGrasps(const kinematics::HandModel&, const objects::ObjectModel&, const PlanningScene&,

@@ -58,6 +58,12 @@ struct GraspSample {
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< Wrist pose in world.
   Eigen::VectorXd activation;                              ///< Pre-shape activation z (size nz).
   bool approach = false;  ///< True if drawn by the approach proposal (false: uniform or given).
+  /// True if the clearance placement put it there (planner/clearance.h): the open hand at the pre-shape
+  /// intersects neither the object nor an obstacle, so the planner's retreat is skipped.
+  bool clear = false;
+  /// True if the clearance placement gave up on this candidate (every draw missed the object or hit an
+  /// obstacle): the planner rejects it as no_clear_placement without closing.
+  bool placement_failed = false;
 };
 
 /// The search space and its sampler. Immutable after construction; const members are thread-safe.
