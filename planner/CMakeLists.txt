@@ -3,6 +3,7 @@ graspq_add_library(planner
   SOURCES
     src/approach.cc
     src/backend.cc
+    src/clearance.cc
     src/closing.cc
     src/link_motion_bound.cc
     src/conservative_advancement.cc
