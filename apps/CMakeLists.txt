@@ -46,6 +46,9 @@ add_library(graspq_app STATIC
   commands/dataset_slurm.cc
   commands/dataset_request.cc
   commands/dataset_record.cc
+  commands/simulate.cc
+  commands/simulate_input.cc
+  io/simulation_json.cc
 )
 target_include_directories(graspq_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app PUBLIC cxx_std_17)

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   graspq::app::RegisterPlanCommand(app, &selected);
   graspq::app::RegisterViewCommand(app, &selected);
   graspq::app::RegisterDatasetCommand(app, &selected);
+  graspq::app::RegisterSimulateCommand(app, &selected);
   // @register-more
 
   if (argc > 1 && argv[1][0] != '-') {

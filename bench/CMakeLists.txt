@@ -19,3 +19,5 @@ graspq_add_bench(bench_uncertainty SOURCES uncertainty_bench.cc LIBS graspq::qua
 graspq_add_bench(bench_dataset SOURCES dataset_bench.cc LIBS graspq::dataset)
 target_compile_definitions(bench_dataset PRIVATE GRASPQ_CLI="$<TARGET_FILE:graspq_cli>")
 add_dependencies(bench_dataset graspq_cli)
+# Simulated grasps per second per core in MuJoCo (docs/simulation.md).
+graspq_add_bench(bench_simulation SOURCES simulation_bench.cc LIBS graspq::simulation graspq::objects)

@@ -3,6 +3,8 @@
 # generation (mjcf_export.cc, mjcf_mesh.cc) does not include it. Above kinematics and objects (mesh files).
 graspq_add_library(simulation
   SOURCES
+    src/grasp_scene.cc
+    src/grasp_simulation.cc
     src/mjcf_export.cc
     src/mjcf_mesh.cc
     src/mujoco_model.cc

@@ -38,6 +38,7 @@ void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected);
 void RegisterStudyCommand(CLI::App& app, CommandAction* selected);
 void RegisterViewCommand(CLI::App& app, CommandAction* selected);
 void RegisterDatasetCommand(CLI::App& app, CommandAction* selected);
+void RegisterSimulateCommand(CLI::App& app, CommandAction* selected);
 
 /// Output formats shared by the subcommands.
 enum class OutputFormat { kJson, kTable };

@@ -2,6 +2,7 @@
 #include "io/plan_json.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -181,10 +182,20 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
       {"failures", PlannerFailuresJson(r.failures)},
       {"message", message},
       {"problem",
-       {{"hand", {{"name", in.hand.name}, {"urdf", in.hand_arg}, {"sidecar", in.hand.sidecar_path}}},
+       {{"working_directory", std::filesystem::current_path().string()},
+        {"hand",
+         {{"name", in.hand.name},
+          {"urdf", in.hand_arg},
+          {"sidecar", in.hand.sidecar_path},
+          {"package_path", in.package_path}}},
         {"object",
          {{"name", in.object.name()},
           {"argument", in.object_arg},
+          {"load", in.object_load && in.object_scale
+                       ? nlohmann::json{{"scale", *in.object_scale},
+                                        {"size", in.object_load->size},
+                                        {"repair", in.object_load->repair}}
+                       : nlohmann::json(nullptr)},
           {"triangles", in.object.triangle_count()},
           {"center_of_mass_W", Vec3(p_WCm)},
           {"torque_radius", in.object.torque_radius()},

@@ -101,16 +101,41 @@ class Exporter {
     w_.Line(1,
             "<compiler angle=\"radian\" inertiafromgeom=\"auto\" fusestatic=\"false\" "
             "discardvisual=\"false\"/>");
+    const MjcfSolver& so = options_.solver;
     w_.Line(1, "<option timestep=\"" + Num(options_.timestep) + "\" gravity=\"" +
-                   Vec(options_.gravity) + "\"/>");
+                   Vec(options_.gravity) + "\" integrator=\"" + so.integrator + "\" cone=\"" +
+                   so.cone + "\" solver=\"" + so.solver + "\" iterations=\"" +
+                   std::to_string(so.iterations) + "\" tolerance=\"" + Num(so.tolerance) + "\"" +
+                   (so.multiccd ? ">" : "/>"),
+            "solver options (MjcfOptions::solver)");
+    if (so.multiccd) {
+      w_.Line(2, "<flag multiccd=\"enable\"/>", "multi-point convex collisions (MjcfOptions::solver)");
+      w_.Line(1, "</option>");
+    }
+    if (so.njmax > 0 || so.nconmax > 0) {
+      w_.Line(1,
+              "<size" + (so.njmax > 0 ? " njmax=\"" + std::to_string(so.njmax) + "\"" : "") +
+                  (so.nconmax > 0 ? " nconmax=\"" + std::to_string(so.nconmax) + "\"" : "") + "/>",
+              "buffer sizes (MjcfOptions::solver)");
+    }
+    const MjcfContact& c = options_.contact;
     w_.Line(1, "<default>");
-    w_.Line(2, "<geom density=\"" + Num(options_.density) + "\"/>");
+    w_.Line(2,
+            "<geom density=\"" + Num(options_.density) + "\" friction=\"" + Num(c.friction) + " " +
+                Num(c.torsional_friction) + " " + Num(c.rolling_friction) + "\" condim=\"" +
+                std::to_string(c.condim) + "\" solref=\"" + Num(c.solref[0]) + " " + Num(c.solref[1]) +
+                "\" solimp=\"" + Vec(c.solimp) + "\"/>",
+            "contact parameters (MjcfOptions::contact)");
+    w_.Line(2, "<equality solref=\"" + Num(c.solref[0]) + " " + Num(c.solref[1]) + "\" solimp=\"" +
+                   Vec(c.solimp) + "\"/>",
+            "equality softness (MjcfOptions::contact)");
     w_.Line(2, "<joint damping=\"" + Num(options_.joint_damping) + "\" armature=\"" +
                    Num(options_.joint_armature) + "\"/>");
     w_.Line(1, "</default>");
     Assets();
     w_.Line(1, "<worldbody>");
     Body(0, 2);
+    for (const MjcfElement& e : options_.extra_bodies) w_.Line(2 + e.depth, e.text, e.origin);
     w_.Line(1, "</worldbody>");
     Excludes();
     Equalities();
@@ -146,6 +171,11 @@ class Exporter {
                     ") of " + s.source);
       }
     }
+    for (const MjcfElement& e : options_.extra_assets) {
+      if (!open) w_.Line(1, "<asset>");
+      open = true;
+      w_.Line(2 + e.depth, e.text, e.origin);
+    }
     if (open) w_.Line(1, "</asset>");
   }
 
@@ -178,6 +208,14 @@ class Exporter {
       e += " limited=\"false\"";
     } else {
       e += " limited=\"true\" range=\"" + Num(j.lower) + " " + Num(j.upper) + "\"";
+    }
+    if (options_.joint_damping_q.size() > 0) {
+      const double d = options_.joint_damping_q[j.q_index];
+      e += " damping=\"" + Num(j.is_mimic() ? j.multiplier * j.multiplier * d : d) + "\"";
+    }
+    if (options_.joint_armature_q.size() > 0) {
+      const double a = options_.joint_armature_q[j.q_index];
+      e += " armature=\"" + Num(j.is_mimic() ? j.multiplier * j.multiplier * a : a) + "\"";
     }
     w_.Line(depth, e + "/>",
             "joint '" + j.name + "' (" + kinematics::JointTypeName(j.type) + ")" + urdf_);
@@ -349,6 +387,35 @@ void MjcfOptions::Validate() const {
                       "MjcfOptions.gravity: not finite: ", gravity.transpose());
   GRASPQ_THROW_UNLESS(X_WH.matrix().allFinite(), "MjcfOptions.X_WH: not finite");
   GRASPQ_THROW_UNLESS(linkage_reference.allFinite(), "MjcfOptions.linkage_reference: not finite");
+  GRASPQ_THROW_UNLESS(joint_damping_q.allFinite() && (joint_damping_q.array() >= 0.0).all(),
+                      "MjcfOptions.joint_damping_q: must be >= 0 and finite");
+  GRASPQ_THROW_UNLESS(joint_armature_q.allFinite() && (joint_armature_q.array() >= 0.0).all(),
+                      "MjcfOptions.joint_armature_q: must be >= 0 and finite");
+  GRASPQ_THROW_UNLESS(contact.solref.allFinite() && contact.solref[0] > 0 && contact.solref[1] > 0,
+                      "MjcfOptions.contact.solref: must be positive, got ", contact.solref.transpose());
+  GRASPQ_THROW_UNLESS(contact.solimp.allFinite() && contact.solimp[0] > 0 && contact.solimp[0] <= contact.solimp[1] &&
+                          contact.solimp[1] < 1 && contact.solimp[2] > 0,
+                      "MjcfOptions.contact.solimp: need 0 < d_min <= d_max < 1 and width > 0, got ",
+                      contact.solimp.transpose());
+  non_negative(contact.friction, "contact.friction");
+  non_negative(contact.torsional_friction, "contact.torsional_friction");
+  non_negative(contact.rolling_friction, "contact.rolling_friction");
+  GRASPQ_THROW_UNLESS(contact.condim == 1 || contact.condim == 3 || contact.condim == 4 ||
+                          contact.condim == 6,
+                      "MjcfOptions.contact.condim: expected 1, 3, 4 or 6, got ", contact.condim);
+  auto one_of = [](const std::string& v, const std::vector<std::string>& allowed, const char* field) {
+    bool ok = false;
+    for (const std::string& a : allowed) ok = ok || v == a;
+    GRASPQ_THROW_UNLESS(ok, "MjcfOptions.solver.", field, ": unknown value '", v, "'");
+  };
+  one_of(solver.integrator, {"Euler", "RK4", "implicit"}, "integrator");
+  one_of(solver.cone, {"pyramidal", "elliptic"}, "cone");
+  one_of(solver.solver, {"PGS", "CG", "Newton"}, "solver");
+  GRASPQ_THROW_UNLESS(solver.iterations > 0, "MjcfOptions.solver.iterations: must be > 0, got ",
+                      solver.iterations);
+  non_negative(solver.tolerance, "solver.tolerance");
+  GRASPQ_THROW_UNLESS(solver.njmax >= 0 && solver.nconmax >= 0,
+                      "MjcfOptions.solver: njmax and nconmax must be >= 0");
 }
 
 std::string MjcfDocument::OriginOfLine(int line) const {
@@ -362,6 +429,14 @@ MjcfDocument ExportMjcf(const kinematics::HandModel& hand, const MjcfOptions& op
       options.linkage_reference.size() == 0 || options.linkage_reference.size() == hand.nq(),
       "MjcfOptions.linkage_reference: expected ", hand.nq(), " values (hand '", hand.name,
       "'), got ", options.linkage_reference.size());
+  GRASPQ_THROW_UNLESS(
+      options.joint_damping_q.size() == 0 || options.joint_damping_q.size() == hand.nq(),
+      "MjcfOptions.joint_damping_q: expected ", hand.nq(), " values (hand '", hand.name, "'), got ",
+      options.joint_damping_q.size());
+  GRASPQ_THROW_UNLESS(
+      options.joint_armature_q.size() == 0 || options.joint_armature_q.size() == hand.nq(),
+      "MjcfOptions.joint_armature_q: expected ", hand.nq(), " values (hand '", hand.name, "'), got ",
+      options.joint_armature_q.size());
   return Exporter(hand, options).Run();
 }
 

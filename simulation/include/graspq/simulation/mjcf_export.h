@@ -41,6 +41,41 @@
 
 namespace graspq::simulation {
 
+/// One generated MJCF line added to a section by the caller (e.g. the object and the table of a
+/// grasp scene), with the graspq element it comes from (for MuJoCo's error messages).
+struct MjcfElement {
+  std::string text;    ///< the XML element, e.g. "<geom type=\"plane\" .../>"
+  int depth = 0;       ///< extra indentation below the section
+  std::string origin;  ///< e.g. "object 'box:0.05x0.05x0.05' (free body)"
+};
+
+/// Contact parameters written into <default><geom> (so every geom of the model has them: MuJoCo
+/// combines two geoms' friction by the maximum, so the contact friction is `friction`).
+struct MjcfContact {
+  double friction = 1.0;              ///< sliding friction coefficient μ; ≥ 0 (MuJoCo's default 1)
+  double torsional_friction = 0.005;  ///< torsional friction (condim ≥ 4) [m]; ≥ 0
+  double rolling_friction = 0.0001;   ///< rolling friction (condim 6) [m]; ≥ 0
+  int condim = 3;                     ///< 1, 3, 4 or 6 (3: pyramid/elliptic cone, 4: + torsion)
+  /// Constraint softness of every contact and equality (MuJoCo's solref = (time constant [s], damping
+  /// ratio) and solimp = (d_min, d_max, width [m])); the defaults are MuJoCo's.
+  Eigen::Vector2d solref = Eigen::Vector2d(0.02, 1.0);
+  Eigen::Vector3d solimp = Eigen::Vector3d(0.9, 0.95, 0.001);
+};
+
+/// Solver parameters written into <option> and <size>.
+struct MjcfSolver {
+  std::string integrator = "Euler";  ///< Euler (implicit in joint damping), RK4 or implicit
+  std::string cone = "pyramidal";    ///< pyramidal or elliptic friction cone
+  std::string solver = "Newton";     ///< PGS, CG or Newton
+  int iterations = 100;              ///< solver iterations; > 0
+  double tolerance = 1e-8;           ///< solver tolerance; ≥ 0
+  int njmax = 0;                     ///< <size njmax> (constraint rows); 0: MuJoCo's default
+  int nconmax = 0;                   ///< <size nconmax> (contacts); 0: MuJoCo's default
+  /// <flag multiccd="enable">: several contact points between convex geoms (meshes) instead of one.
+  /// One point per mesh–geom pair lets a grasped mesh pivot about the line through the contacts.
+  bool multiccd = false;
+};
+
 /// How the hand is written.
 struct MjcfOptions {
   /// Pose of the (welded) root body in world.
@@ -50,7 +85,17 @@ struct MjcfOptions {
   double massless_link_inertia = 1e-9;  ///< Its principal moments of inertia [kg·m²]; > 0.
   double joint_damping = 0.0;   ///< Viscous damping of every joint [N·m·s/rad | N·s/m]; ≥ 0.
   double joint_armature = 0.0;  ///< Armature (reflected rotor inertia) of every joint; ≥ 0.
+  /// nq damping per independent coordinate (overrides joint_damping when not empty; a mimic joint
+  /// gets multiplier² × its master's, the damping that dissipates the same power) [N·m·s/rad | N·s/m].
+  Eigen::VectorXd joint_damping_q;
+  /// nq armature per independent coordinate (overrides joint_armature when not empty; mimic joints:
+  /// multiplier² × the master's) [kg·m² | kg].
+  Eigen::VectorXd joint_armature_q;
   double timestep = 0.002;      ///< <option timestep> [s]; > 0.
+  MjcfContact contact;          ///< friction and condim of every geom.
+  MjcfSolver solver;            ///< integrator, cone, solver, iterations.
+  /// Lines appended to <asset> and to <worldbody> after the hand (a grasp scene's object and table).
+  std::vector<MjcfElement> extra_assets, extra_bodies;
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< <option gravity> in world [m/s²].
   /// nq posture about which rigid-linkage (non-adaptive) couplings are written; empty = the open
   /// posture.

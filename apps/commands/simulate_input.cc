@@ -1,0 +1,227 @@
+// Reading a `graspq plan` output for `graspq simulate` (simulate_input.h).
+#include "commands/simulate_input.h"
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "commands/hand_options.h"
+#include "commands/object_options.h"
+#include "graspq/common/error.h"
+#include "graspq/kinematics/urdf_loader.h"
+#include "io/result_scene.h"
+
+namespace graspq::app {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const json& Field(const json& j, const std::string& key, const std::string& where) {
+  GRASPQ_THROW_UNLESS(j.is_object() && j.contains(key), where, ": missing field \"", key, "\"");
+  return j[key];
+}
+
+double Number(const json& j, const std::string& where) {
+  GRASPQ_THROW_UNLESS(j.is_number() && std::isfinite(j.get<double>()), where, ": expected a finite number, got ",
+                      j.dump().substr(0, 80));
+  return j.get<double>();
+}
+
+Eigen::VectorXd Numbers(const json& j, const std::string& where, int size) {
+  GRASPQ_THROW_UNLESS(j.is_array() && (size < 0 || static_cast<int>(j.size()) == size), where, ": expected ",
+                      size < 0 ? std::string("an array of numbers") : std::to_string(size) + " numbers", ", got ",
+                      j.dump().substr(0, 80));
+  Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+  for (std::size_t i = 0; i < j.size(); ++i) v[static_cast<Eigen::Index>(i)] = Number(j[i], where + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+std::string Text(const json& j, const std::string& where) {
+  GRASPQ_THROW_UNLESS(j.is_string(), where, ": expected a string, got ", j.dump().substr(0, 80));
+  return j.get<std::string>();
+}
+
+Eigen::Isometry3d Pose(const json& j, const std::string& where) {
+  const Eigen::VectorXd p = Numbers(Field(j, "position", where), where + ".position", 3);
+  const Eigen::VectorXd q = Numbers(Field(j, "quaternion_wxyz", where), where + ".quaternion_wxyz", 4);
+  GRASPQ_THROW_UNLESS(std::abs(q.norm() - 1.0) < 1e-6, where, ".quaternion_wxyz: not a unit quaternion");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return X;
+}
+
+bool IsFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool Exists(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
+// `path` from the plan's working directory, as given, or beside the document (the first that exists);
+// "" and absolute paths stay as they are.
+std::string Locate(const std::string& path, const std::string& working_dir, const std::string& doc_dir) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  if (!working_dir.empty() && Exists((fs::path(working_dir) / path).string())) return (fs::path(working_dir) / path).string();
+  if (Exists(path)) return path;
+  if (!doc_dir.empty() && Exists((fs::path(doc_dir) / path).string())) return (fs::path(doc_dir) / path).string();
+  return path;
+}
+
+void RefuseOtherDocuments(const json& doc, const std::string& source) {
+  const bool h5 = source.size() > 3 && source.compare(source.size() - 3, 3, ".h5") == 0;
+  GRASPQ_THROW_UNLESS(!h5, source, ": dataset shards (.h5) are not supported by `graspq simulate` yet; simulate a "
+                      "`graspq plan` output (it holds the hand configurations)");
+  GRASPQ_THROW_UNLESS(doc.is_object(), source, ": expected a JSON object (a `graspq plan` output)");
+  const bool grasp_file = doc.contains("contacts") && !doc.contains("grasps");
+  GRASPQ_THROW_UNLESS(!grasp_file, source,
+                      ": a grasp document with contacts only; simulation needs a hand configuration (wrist pose and "
+                      "joint values of a hand model), as in a `graspq plan` output");
+  const bool rank = doc.contains("graspq") && doc["graspq"].is_object() &&
+                    doc["graspq"].value("command", json()) == "rank";
+  GRASPQ_THROW_UNLESS(!rank, source, ": `graspq rank` outputs are not supported by `graspq simulate` yet; simulate a "
+                      "`graspq plan` output");
+  GRASPQ_THROW_UNLESS(doc.value("command", json()) == "plan" && doc.contains("grasps") && doc["grasps"].is_array(),
+                      source, ": not a `graspq plan` output ({\"command\": \"plan\", \"grasps\": [...]}); simulation "
+                      "needs a hand configuration per grasp");
+}
+
+std::vector<simulation::SimulationObstacle> Obstacles(const json& list, const std::string& where) {
+  std::vector<simulation::SimulationObstacle> out;
+  GRASPQ_THROW_UNLESS(list.is_array(), where, ": expected an array");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    const json& o = list[i];
+    simulation::SimulationObstacle ob;
+    ob.name = o.contains("name") ? Text(o["name"], w + ".name") : "obstacle";
+    const std::string type = Text(Field(o, "type", w), w + ".type");
+    if (type == "halfspace") {
+      const Eigen::VectorXd n = Numbers(Field(o, "normal", w), w + ".normal", 3);
+      ob.normal_W = Eigen::Vector3d(n[0], n[1], n[2]);
+      ob.offset = Number(Field(o, "offset", w), w + ".offset");
+    } else {
+      GRASPQ_THROW_UNLESS(type == "box", w, ".type: expected \"halfspace\" or \"box\", got \"", type, "\"");
+      ob.type = simulation::SimulationObstacle::Type::kBox;
+      const Eigen::VectorXd s = Numbers(Field(o, "size", w), w + ".size", 3);
+      ob.size = Eigen::Vector3d(s[0], s[1], s[2]);
+      ob.X_WB = Pose(Field(o, "pose", w), w + ".pose");
+    }
+    out.push_back(ob);
+  }
+  return out;
+}
+
+json MeasureValues(const json& measures) {
+  json out = json::object();
+  if (!measures.is_object()) return out;
+  for (const auto& [name, m] : measures.items()) {
+    if (m.is_object() && m.contains("value")) out[name] = m["value"];
+  }
+  return out;
+}
+
+}  // namespace
+
+SimulationProblem ReadSimulationProblem(const json& doc, const std::string& source, const std::string& grasp) {
+  RefuseOtherDocuments(doc, source);
+  SimulationProblem p;
+  const json& problem = Field(doc, "problem", source);
+  const std::string where = source + ": problem";
+  const std::string working_dir =
+      problem.contains("working_directory") ? Text(problem["working_directory"], where + ".working_directory") : "";
+  const std::string doc_dir = fs::path(source).parent_path().string();
+
+  // The hand, as plan loaded it.
+  const json& hand = Field(problem, "hand", where);
+  const std::string urdf = Text(Field(hand, "urdf", where + ".hand"), where + ".hand.urdf");
+  const std::string urdf_path = Locate(urdf, working_dir, doc_dir);
+  GRASPQ_THROW_UNLESS(IsFile(urdf_path), where, ".hand.urdf: hand URDF '", urdf,
+                      "' not found (tried from the plan's working directory, the current directory and beside ",
+                      source, ")");
+  std::vector<std::string> package_path;
+  if (hand.contains("package_path") && hand["package_path"].is_array()) {
+    for (std::size_t i = 0; i < hand["package_path"].size(); ++i) {
+      package_path.push_back(Locate(Text(hand["package_path"][i], where + ".hand.package_path"), working_dir, ""));
+    }
+  }
+  const std::string sidecar =
+      hand.contains("sidecar") && hand["sidecar"].is_string() ? hand["sidecar"].get<std::string>() : "";
+  p.hand = std::make_unique<kinematics::HandModel>(
+      kinematics::LoadHand(urdf_path, HandLoadOptions(Locate(sidecar, working_dir, doc_dir), package_path)));
+
+  // The object, as plan loaded it.
+  const json& object = Field(problem, "object", where);
+  const std::string spec = Text(Field(object, "argument", where + ".object"), where + ".object.argument");
+  ObjectLoadArgs load;
+  double scale = 1.0;
+  if (object.contains("load") && object["load"].is_object()) {
+    const json& l = object["load"];
+    scale = Number(Field(l, "scale", where + ".object.load"), where + ".object.load.scale");
+    load.size = Number(Field(l, "size", where + ".object.load"), where + ".object.load.size");
+    load.repair = Text(Field(l, "repair", where + ".object.load"), where + ".object.load.repair");
+  } else if (object.contains("repair") && object["repair"].is_object()) {  // documents before "load"
+    const json& r = object["repair"];
+    if (r.contains("scale")) scale = Number(r["scale"], where + ".object.repair.scale");
+    if (r.contains("mode")) load.repair = Text(r["mode"], where + ".object.repair.mode");
+  }
+  const std::string located = Locate(spec, working_dir, doc_dir);
+  const HandScale hand_scale = ComputeHandScale(*p.hand);
+  p.object = std::make_unique<objects::ObjectModel>(LoadObjectWithOptions(
+      IsFile(located) ? located : spec, load, scale, &hand_scale, where + ".object.argument"));
+  if (object.contains("triangles") && object["triangles"].is_number_integer()) {
+    GRASPQ_THROW_UNLESS(object["triangles"].get<std::size_t>() == p.object->triangle_count(), source,
+                        ": the object reloaded from '", spec, "' has ", p.object->triangle_count(),
+                        " triangles, the plan's had ", object["triangles"].dump(), " (changed file?)");
+  }
+  simulation::SimulationObject& so = p.sim_object;
+  so.name = spec;
+  so.vertices_O = p.object->mesh().vertices;
+  so.triangles = p.object->mesh().triangles;
+  so.mass = p.object->mass_properties().mass;
+  so.p_OCm = p.object->mass_properties().p_OCm;
+  so.I_Cm_O = p.object->mass_properties().I_Cm_O;
+  so.X_WO = Pose(Field(problem, "X_WO", where), where + ".X_WO");
+  if (problem.contains("obstacles")) p.obstacles = Obstacles(problem["obstacles"], where + ".obstacles");
+
+  // Conventions of the measures (the simulation's defaults).
+  if (doc.contains("conventions") && doc["conventions"].is_object()) {
+    const json& c = doc["conventions"];
+    if (c.contains("friction")) p.friction = Number(c["friction"], source + ": conventions.friction");
+    if (c.contains("contact_model")) p.contact_model = Text(c["contact_model"], source + ": conventions.contact_model");
+  }
+
+  // The hand configurations.
+  const json& grasps = doc["grasps"];
+  p.grasp_count = static_cast<int>(grasps.size());
+  GRASPQ_THROW_UNLESS(p.grasp_count > 0, source, ": the plan found no grasp: nothing to simulate");
+  for (int i : SelectGrasps(grasp, p.grasp_count, source)) {
+    const json& g = grasps[static_cast<std::size_t>(i)];
+    const std::string w = source + ": grasps[" + std::to_string(i) + "]";
+    GRASPQ_THROW_UNLESS(g.is_object() && g.contains("wrist_pose") && g.contains("q"), w,
+                        ": simulation needs a hand configuration (\"wrist_pose\" and \"q\")");
+    PlannedHandConfiguration h;
+    h.index = i;
+    h.rank = g.value("rank", json());
+    h.X_WH = Pose(g["wrist_pose"], w + ".wrist_pose");
+    h.q = Numbers(g["q"], w + ".q", p.hand->nq());
+    h.measures = MeasureValues(g.value("measures", json()));
+    p.grasps.push_back(h);
+  }
+  p.source = {{"file", source},
+              {"command", "plan"},
+              {"hand", {{"name", p.hand->name}, {"urdf", urdf_path}, {"sidecar", p.hand->sidecar_path}}},
+              {"object",
+               {{"argument", spec},
+                {"scale", scale},
+                {"size", load.size},
+                {"repair", load.repair},
+                {"triangles", p.object->triangle_count()}}}};
+  return p;
+}
+
+}  // namespace graspq::app

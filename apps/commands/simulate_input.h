@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// What `graspq simulate` reads: a `graspq plan` output, turned back into the hand, the object, the
+/// scene's obstacles and each grasp's hand configuration. The hand and object are reloaded as the plan
+/// loaded them (problem.hand: urdf, sidecar, package_path; problem.object: argument and load = scale,
+/// size, repair, or, for documents without "load", the applied scale and repair mode of problem.object.repair).
+/// Relative paths are tried from problem.working_directory, then as given, then beside the document.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "graspq/kinematics/hand_model.h"
+#include "graspq/objects/object_model.h"
+#include "graspq/simulation/grasp_scene.h"
+
+namespace graspq::app {
+
+/// One planned grasp to simulate.
+struct PlannedHandConfiguration {
+  int index = 0;                                            ///< in the document's grasps
+  nlohmann::json rank;                                      ///< the plan's rank (null if absent)
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< grasps[i].wrist_pose
+  Eigen::VectorXd q;                                        ///< grasps[i].q (nq)
+  nlohmann::json measures;                                  ///< {name: value} of the plan's measures
+};
+
+/// Everything a simulation of a plan output needs.
+struct SimulationProblem {
+  std::unique_ptr<kinematics::HandModel> hand;
+  std::unique_ptr<objects::ObjectModel> object;
+  simulation::SimulationObject sim_object;  ///< the object's repaired surface and mass at problem.X_WO
+  std::vector<simulation::SimulationObstacle> obstacles;
+  std::vector<PlannedHandConfiguration> grasps;  ///< the selected ones
+  int grasp_count = 0;                           ///< grasps in the document
+  double friction = 0.5;                         ///< conventions.friction
+  std::string contact_model = "hard_finger";     ///< conventions.contact_model
+  nlohmann::json source;                         ///< {"file", "command", "hand", "object"} for the report
+};
+
+/// Reads `doc` (from file `source`). `grasp` is "all" or a 0-based index.
+/// \throws InputError with exit-2 messages: a grasp document (contacts only: "simulation needs a hand
+///         configuration"), a rank output or dataset shard (not supported: named), a malformed field,
+///         missing files, an object that reloads differently from the plan's (triangle count).
+SimulationProblem ReadSimulationProblem(const nlohmann::json& doc, const std::string& source,
+                                        const std::string& grasp);
+
+}  // namespace graspq::app

@@ -1,0 +1,187 @@
+// `graspq simulate`: the protocol through the CLI on hand-written plan outputs (a top-down parallel-jaw
+// grasp of a box on a table), determinism of the report, a real `graspq plan` output, and bad input
+// (contacts-only grasp files, MuJoCo compile errors, unknown options, bad values) exiting 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_runner.h"
+#include "scratch_dir.h"
+
+namespace {
+
+using graspq::test_support::ScratchDir;
+using graspq::testing::RunCli;
+using nlohmann::json;
+
+const std::string kJaw = std::string(GRASPQ_DATA_DIR) + "/hands/parallel_jaw/parallel_jaw.urdf";
+
+json Pose(double x, double y, double z, double qw, double qx, double qy, double qz) {
+  return {{"position", {x, y, z}}, {"quaternion_wxyz", {qw, qx, qy, qz}}};
+}
+
+// A 6 x 7 x 5 cm box on a table (top at z = 0), the jaw pointing down (π about x) with its palm 5 mm
+// above the box and the box centred between the open jaws; hand-written in `graspq plan`'s format.
+json BoxPlan(const std::string& urdf = kJaw, const json& q = json::array({0.0})) {
+  json doc = json::object();
+  doc["command"] = "plan";
+  doc["problem"]["hand"] = {{"name", "parallel_jaw"}, {"urdf", urdf}, {"sidecar", ""}};
+  doc["problem"]["object"] = {{"argument", "box:0.06x0.07x0.05"},
+                              {"load", {{"scale", 1.0}, {"size", 0.0}, {"repair", "auto"}}}};
+  doc["problem"]["X_WO"] = Pose(0, 0, 0.025, 1, 0, 0, 0);
+  json table = {{"name", "table"}, {"type", "halfspace"}, {"normal", {0, 0, 1}}, {"offset", 0.0}};
+  doc["problem"]["obstacles"] = json::array({table});
+  doc["conventions"] = {{"friction", 0.5}, {"contact_model", "hard_finger"}};
+  json grasp = {{"rank", 0}, {"wrist_pose", Pose(0, 0, 0.055, 0, 1, 0, 0)}, {"q", q}};
+  grasp["measures"]["Q_U"]["value"] = 1.5;
+  doc["grasps"] = json::array({grasp});
+  return doc;
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ScratchDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Short simulated times: the test takes about a second.
+const std::string kShort = " --close-time 0.3 --settle-time 0.1 --test-time 0.3";
+
+json Simulate(const std::string& args, int expected_exit = 0) {
+  const auto r = RunCli("simulate " + args);
+  EXPECT_EQ(r.exit_code, expected_exit) << r.err;
+  if (r.exit_code != 0) return json();
+  return json::parse(r.out);
+}
+
+// Removes every "timings_s" (wall-clock times), the only non-deterministic part of a report.
+void StripTimings(json* j) {
+  if (j->is_object()) {
+    j->erase("timings_s");
+    for (auto& [k, v] : j->items()) StripTimings(&v);
+  } else if (j->is_array()) {
+    for (auto& v : *j) StripTimings(&v);
+  }
+}
+
+TEST(SimulateCli, SymmetricBoxGraspHoldsInAllSixDirections) {
+  const std::string plan = Write("box_plan.json", BoxPlan().dump(2));
+  const json r = Simulate("'" + plan + "'" + kShort);
+  ASSERT_TRUE(r.is_object());
+  ASSERT_EQ(r["grasps"].size(), 1u);
+  const json& g = r["grasps"][0];
+  EXPECT_TRUE(g["success"].get<bool>()) << g.dump(2);
+  ASSERT_EQ(g["tests"].size(), 6u);
+  for (const auto& t : g["tests"]) {
+    EXPECT_TRUE(t["success"].get<bool>()) << t.dump();
+    EXPECT_NEAR(std::hypot(t["force_N"][0].get<double>(), t["force_N"][1].get<double>(), t["force_N"][2].get<double>()),
+                g["object_weight_N"].get<double>(), 1e-12);
+  }
+  EXPECT_EQ(r["summary"]["succeeded"], 1);
+  EXPECT_EQ(r["conventions"]["friction"], 0.5);  // the plan's
+  EXPECT_EQ(r["conventions"]["condim"], 3);
+  EXPECT_EQ(g["planned_measures"]["Q_U"], 1.5);
+  // The two jaws press on the box with 30 N each: the actuator's 60 N split by the 1:1 mimic coupling.
+  double total = 0;
+  for (const auto& c : g["settled"]["contacts"]) total += c["normal_force_N"].get<double>();
+  EXPECT_NEAR(total, 60.0, 1.0);
+  EXPECT_EQ(g["settled"]["actuators"][0]["force"], 60.0);
+}
+
+TEST(SimulateCli, TheSameGraspWithFrictionOneHundredthFails) {
+  const std::string plan = Write("box_plan.json", BoxPlan().dump(2));
+  const json r = Simulate("'" + plan + "' --friction 0.01" + kShort);
+  ASSERT_TRUE(r.is_object());
+  EXPECT_FALSE(r["grasps"][0]["success"].get<bool>());
+  EXPECT_EQ(r["conventions"]["friction"], 0.01);
+  for (const auto& t : r["grasps"][0]["tests"]) {
+    const std::string n = t["name"];
+    // Held only along the grip axis (the actuator) and towards the palm (+z: the palm is 5 mm above).
+    EXPECT_EQ(t["success"].get<bool>(), n == "+y" || n == "-y" || n == "+z") << t.dump();
+  }
+}
+
+TEST(SimulateCli, AnOpenHandDropsTheObject) {
+  const std::string plan = Write("box_plan.json", BoxPlan().dump(2));
+  const json r = Simulate("'" + plan + "' --no-close --tests gravity" + kShort);
+  ASSERT_TRUE(r.is_object());
+  const json& t = r["grasps"][0]["tests"][0];
+  EXPECT_EQ(t["name"], "gravity");
+  EXPECT_FALSE(t["success"].get<bool>());
+  // The table does not collide during the tests: the box falls freely, g t²/2 = 0.44 m in 0.3 s.
+  EXPECT_NEAR(t["displacement_m"].get<double>(), 0.5 * 9.81 * 0.09, 0.01);
+}
+
+TEST(SimulateCli, SameReportTwiceApartFromTimings) {
+  const std::string plan = Write("box_plan.json", BoxPlan().dump(2));
+  const std::string out = ScratchDir() + "report.json";
+  const auto a = RunCli("simulate '" + plan + "' --out '" + out + "'" + kShort);
+  const auto b = RunCli("simulate '" + plan + "'" + kShort);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  std::ifstream f(out);
+  std::stringstream s;
+  s << f.rdbuf();
+  EXPECT_EQ(s.str(), a.out);  // --out holds the same document as stdout
+  json ja = json::parse(a.out), jb = json::parse(b.out);
+  StripTimings(&ja);
+  StripTimings(&jb);
+  EXPECT_EQ(ja.dump(), jb.dump());
+}
+
+TEST(SimulateCli, SimulatesARealPlanOutput) {
+  const std::string dir = ScratchDir();
+  const auto plan = RunCli("plan --hand '" + kJaw + "' --object box:0.06x0.07x0.05 --grasps 2 --samples 150 "
+                           "--no-refine --no-approach --threads 1 --quiet --out '" + dir + "real_plan.json'");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const json doc = json::parse(plan.out);
+  ASSERT_FALSE(doc["grasps"].empty());
+  EXPECT_TRUE(doc["problem"]["object"]["load"].is_object());  // what simulate needs to reload the object
+  const json r = Simulate("'" + dir + "real_plan.json' --grasp 0" + kShort);
+  ASSERT_TRUE(r.is_object());
+  ASSERT_EQ(r["grasps"].size(), 1u);
+  EXPECT_EQ(r["grasps"][0]["tests"].size(), 6u);
+  EXPECT_GT(r["grasps"][0]["steps"].get<long>(), 0);
+}
+
+TEST(SimulateCli, AContactsOnlyGraspFileNeedsAHandConfiguration) {
+  const std::string grasp = Write("contacts.json", R"({"contacts": [{"point": [0, 0, 0], "normal": [0, 0, 1]}]})");
+  const auto r = RunCli("simulate '" + grasp + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("simulation needs a hand configuration"), std::string::npos) << r.err;
+}
+
+TEST(SimulateCli, AMujocoCompileErrorNamesTheGeneratedElement) {
+  // A hand whose link has the object body's name: MuJoCo refuses the repeated body name.
+  const std::string urdf = Write("clash.urdf", R"(<robot name="clash"><link name="graspq_object">
+    <collision><geometry><box size="0.01 0.01 0.01"/></geometry></collision></link></robot>)");
+  const std::string plan = Write("clash_plan.json", BoxPlan(urdf, json::array()).dump());
+  const auto r = RunCli("simulate '" + plan + "'" + kShort);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("repeated name"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("generated element at line"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("object 'box:0.06x0.07x0.05'"), std::string::npos) << r.err;
+}
+
+TEST(SimulateCli, BadOptionsAndValuesExit2) {
+  const std::string plan = Write("box_plan.json", BoxPlan().dump(2));
+  for (const std::string args : {" --no-such-option", " --k -1", " --condim 5", " --grasp 3", " --tests +x,+w",
+                                 " --test-time 0", " --cone round"}) {
+    const auto r = RunCli("simulate '" + plan + "'" + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+  const auto unknown = RunCli("simulate '" + plan + "' --tests +x,+w");
+  EXPECT_NE(unknown.err.find("'+w'"), std::string::npos) << unknown.err;
+  const auto wrong_q = RunCli("simulate '" + Write("q.json", BoxPlan(kJaw, json::array({0.0, 1.0})).dump()) + "'");
+  EXPECT_EQ(wrong_q.exit_code, 2);
+  EXPECT_NE(wrong_q.err.find("grasps[0].q"), std::string::npos) << wrong_q.err;
+  const auto missing = RunCli("simulate '" + ScratchDir() + "nothing.json'");
+  EXPECT_EQ(missing.exit_code, 2) << missing.err;
+}
+
+}  // namespace
