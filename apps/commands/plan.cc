@@ -205,8 +205,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       const planner::PlanResult result = planner::PlanGrasps(hand, object, scene, options, progress);
       if (bar) *ctx.err << "\n";
 
-      PlanJsonInput input{hand, object, scene, options, result, a->hand, a->object,
-                          a->package_path, a->object_scale, a->object_load};
+      PlanJsonInput input{hand, object, scene, options, result, a->hand, a->object, a->package_path};
       nlohmann::json doc = PlanResultToJson(input);
       std::vector<Eigen::Isometry3d> wrists;
       std::vector<Eigen::VectorXd> joints;

@@ -157,14 +157,11 @@ SimulationProblem ReadSimulationProblem(const json& doc, const std::string& sour
   // The object, as plan loaded it.
   const json& object = Field(problem, "object", where);
   const std::string spec = Text(Field(object, "argument", where + ".object"), where + ".object.argument");
+  // The applied scale (which includes --object-size) and the requested repair mode; with the same hand
+  // (the alpha of a wrap depends on its fingertips) the reload is the plan's object.
   ObjectLoadArgs load;
   double scale = 1.0;
-  if (object.contains("load") && object["load"].is_object()) {
-    const json& l = object["load"];
-    scale = Number(Field(l, "scale", where + ".object.load"), where + ".object.load.scale");
-    load.size = Number(Field(l, "size", where + ".object.load"), where + ".object.load.size");
-    load.repair = Text(Field(l, "repair", where + ".object.load"), where + ".object.load.repair");
-  } else if (object.contains("repair") && object["repair"].is_object()) {  // documents before "load"
+  if (object.contains("repair") && object["repair"].is_object()) {
     const json& r = object["repair"];
     if (r.contains("scale")) scale = Number(r["scale"], where + ".object.repair.scale");
     if (r.contains("mode")) load.repair = Text(r["mode"], where + ".object.repair.mode");
@@ -218,7 +215,6 @@ SimulationProblem ReadSimulationProblem(const json& doc, const std::string& sour
               {"object",
                {{"argument", spec},
                 {"scale", scale},
-                {"size", load.size},
                 {"repair", load.repair},
                 {"triangles", p.object->triangle_count()}}}};
   return p;

@@ -2,8 +2,8 @@
 /// \file
 /// What `graspq simulate` reads: a `graspq plan` output, turned back into the hand, the object, the
 /// scene's obstacles and each grasp's hand configuration. The hand and object are reloaded as the plan
-/// loaded them (problem.hand: urdf, sidecar, package_path; problem.object: argument and load = scale,
-/// size, repair, or, for documents without "load", the applied scale and repair mode of problem.object.repair).
+/// loaded them (problem.hand: urdf, sidecar, package_path; problem.object: argument, with the applied
+/// scale and the repair mode of problem.object.repair).
 /// Relative paths are tried from problem.working_directory, then as given, then beside the document.
 
 #include <memory>

@@ -191,11 +191,6 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
         {"object",
          {{"name", in.object.name()},
           {"argument", in.object_arg},
-          {"load", in.object_load && in.object_scale
-                       ? nlohmann::json{{"scale", *in.object_scale},
-                                        {"size", in.object_load->size},
-                                        {"repair", in.object_load->repair}}
-                       : nlohmann::json(nullptr)},
           {"triangles", in.object.triangle_count()},
           {"center_of_mass_W", Vec3(p_WCm)},
           {"torque_radius", in.object.torque_radius()},

@@ -6,13 +6,11 @@
 /// Shared by the CLI (apps/commands/plan.cc) and the Python package (python/src/planner.cc), so that both
 /// write the same document.
 
-#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "commands/object_options.h"
 #include "graspq/kinematics/hand_model.h"
 #include "graspq/objects/object_model.h"
 #include "graspq/planner/planner.h"
@@ -28,14 +26,10 @@ struct PlanJsonInput {
   const planner::PlanResult& result;
   std::string hand_arg;    ///< the hand as the user named it (URDF path), recorded in problem.hand.urdf
   std::string object_arg;  ///< the object as the user named it (file or generated spec)
-  /// How the hand and object were loaded, so that `graspq simulate` can rebuild them from the document:
-  /// --package-path (problem.hand.package_path) and the object's --object-scale / --object-size /
-  /// --repair (problem.object.load; null when not given, e.g. from Python: simulate then uses
-  /// problem.object.repair's applied scale and mode). problem.working_directory is the directory relative
-  /// paths are relative to.
+  /// --package-path, recorded in problem.hand.package_path so that `graspq simulate` can reload the hand
+  /// (with problem.working_directory, the directory relative paths are relative to; the object reloads
+  /// from problem.object.argument with problem.object.repair's applied scale and mode).
   std::vector<std::string> package_path = {};
-  std::optional<double> object_scale = std::nullopt;
-  std::optional<ObjectLoadArgs> object_load = std::nullopt;
 };
 
 /// The grasp document that `graspq score` reads (docs/formats/grasp.md) for one planned grasp model: the

@@ -31,7 +31,7 @@ json BoxPlan(const std::string& urdf = kJaw, const json& q = json::array({0.0}))
   doc["command"] = "plan";
   doc["problem"]["hand"] = {{"name", "parallel_jaw"}, {"urdf", urdf}, {"sidecar", ""}};
   doc["problem"]["object"] = {{"argument", "box:0.06x0.07x0.05"},
-                              {"load", {{"scale", 1.0}, {"size", 0.0}, {"repair", "auto"}}}};
+                              {"repair", {{"scale", 1.0}, {"mode", "auto"}}}};
   doc["problem"]["X_WO"] = Pose(0, 0, 0.025, 1, 0, 0, 0);
   json table = {{"name", "table"}, {"type", "halfspace"}, {"normal", {0, 0, 1}}, {"offset", 0.0}};
   doc["problem"]["obstacles"] = json::array({table});
@@ -140,7 +140,8 @@ TEST(SimulateCli, SimulatesARealPlanOutput) {
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   const json doc = json::parse(plan.out);
   ASSERT_FALSE(doc["grasps"].empty());
-  EXPECT_TRUE(doc["problem"]["object"]["load"].is_object());  // what simulate needs to reload the object
+  EXPECT_TRUE(doc["problem"]["working_directory"].is_string());  // where simulate finds relative paths
+  EXPECT_TRUE(doc["problem"]["hand"]["package_path"].is_array());
   const json r = Simulate("'" + dir + "real_plan.json' --grasp 0" + kShort);
   ASSERT_TRUE(r.is_object());
   ASSERT_EQ(r["grasps"].size(), 1u);
