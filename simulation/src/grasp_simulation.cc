@@ -145,8 +145,10 @@ MjcfOptions SimulationMjcfOptions(const HandModel& hand, const SimulationOptions
   m.solver.solver = o.solver;
   m.solver.iterations = o.iterations;
   m.solver.tolerance = o.tolerance;
-  m.solver.njmax = 2000;   // large enough that contact-rich hands never fill the buffers (MuJoCo would warn)
-  m.solver.nconmax = 500;
+  // MuJoCo's default buffers (njmax 500, nconmax 100): its stack grows with njmax² and was the main cost
+  // of a grasp at njmax 2000 (bench_simulation: 11x slower). A full buffer is reported as a warning.
+  m.solver.njmax = 0;
+  m.solver.nconmax = 0;
   m.solver.multiccd = o.multiccd;
   const Eigen::VectorXd tau = MaxActuation(hand);
   m.joint_damping_q = Eigen::VectorXd::Zero(hand.nq());
