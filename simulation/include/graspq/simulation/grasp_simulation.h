@@ -83,7 +83,7 @@ struct SimulationTest {
   double rotation = 0.0;      ///< angle of R_WO(end) R_WO(settled)ᵀ [rad]
   bool success = false;       ///< displacement < max_displacement and rotation < max_rotation
   int object_contacts_at_end = 0;  ///< contacts touching the object at the end
-  std::vector<std::string> warnings;  ///< MuJoCo warnings raised during this test
+  std::vector<std::string> warnings;  ///< MuJoCo warnings so far (the closing phase's included)
 };
 
 /// The result of SimulateGrasp.
