@@ -39,3 +39,5 @@ if(EXISTS "${GRASPQ_BENCH_CGAL_TAR}" AND NOT EXISTS "${GRASPQ_BENCH_BUNNY}")
 endif()
 graspq_add_bench(bench_closing SOURCES closing_bench.cc LIBS graspq::planner graspq::objects)
 target_compile_definitions(bench_closing PRIVATE GRASPQ_BUNNY_MESH="${GRASPQ_BENCH_BUNNY}")
+# Simulated grasps per second per core in MuJoCo (docs/simulation.md).
+graspq_add_bench(bench_simulation SOURCES simulation_bench.cc LIBS graspq::simulation graspq::objects)

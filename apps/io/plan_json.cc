@@ -2,6 +2,7 @@
 #include "io/plan_json.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -181,7 +182,12 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
       {"failures", PlannerFailuresJson(r.failures)},
       {"message", message},
       {"problem",
-       {{"hand", {{"name", in.hand.name}, {"urdf", in.hand_arg}, {"sidecar", in.hand.sidecar_path}}},
+       {{"working_directory", std::filesystem::current_path().string()},
+        {"hand",
+         {{"name", in.hand.name},
+          {"urdf", in.hand_arg},
+          {"sidecar", in.hand.sidecar_path},
+          {"package_path", in.package_path}}},
         {"object",
          {{"name", in.object.name()},
           {"argument", in.object_arg},

@@ -7,6 +7,7 @@
 /// write the same document.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,10 @@ struct PlanJsonInput {
   const planner::PlanResult& result;
   std::string hand_arg;    ///< the hand as the user named it (URDF path), recorded in problem.hand.urdf
   std::string object_arg;  ///< the object as the user named it (file or generated spec)
+  /// --package-path, recorded in problem.hand.package_path so that `graspq simulate` can reload the hand
+  /// (with problem.working_directory, the directory relative paths are relative to; the object reloads
+  /// from problem.object.argument with problem.object.repair's applied scale and mode).
+  std::vector<std::string> package_path = {};
 };
 
 /// The grasp document that `graspq score` reads (docs/formats/grasp.md) for one planned grasp model: the
