@@ -28,16 +28,8 @@ graspq_add_bench(bench_uncertainty SOURCES uncertainty_bench.cc LIBS graspq::qua
 graspq_add_bench(bench_dataset SOURCES dataset_bench.cc LIBS graspq::dataset)
 target_compile_definitions(bench_dataset PRIVATE GRASPQ_CLI="$<TARGET_FILE:graspq_cli>")
 add_dependencies(bench_dataset graspq_cli)
-# Fixed-step closing vs conservative advancement; the bunny is CGAL's (Debian libcgal-demo), extracted as
-# the planner tests do.
-set(GRASPQ_BENCH_CGAL_TAR "/usr/share/doc/libcgal-dev/data.tar.gz")
-set(GRASPQ_BENCH_BUNNY "${CMAKE_CURRENT_BINARY_DIR}/cgal_data/data/meshes/bunny00.off")
-if(EXISTS "${GRASPQ_BENCH_CGAL_TAR}" AND NOT EXISTS "${GRASPQ_BENCH_BUNNY}")
-  file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/cgal_data")
-  execute_process(COMMAND tar xzf "${GRASPQ_BENCH_CGAL_TAR}" data/meshes/bunny00.off
-                  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/cgal_data")
-endif()
+# Fixed-step closing vs conservative advancement on the same CGAL bunny.
 graspq_add_bench(bench_closing SOURCES closing_bench.cc LIBS graspq::planner graspq::objects)
-target_compile_definitions(bench_closing PRIVATE GRASPQ_BUNNY_MESH="${GRASPQ_BENCH_BUNNY}")
+target_compile_definitions(bench_closing PRIVATE GRASPQ_BUNNY_MESH="${GRASPQ_BENCH_CGAL_DIR}/data/meshes/bunny00.off")
 # Simulated grasps per second per core in MuJoCo (docs/simulation.md).
 graspq_add_bench(bench_simulation SOURCES simulation_bench.cc LIBS graspq::simulation graspq::objects)
