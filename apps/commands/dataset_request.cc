@@ -45,6 +45,7 @@ const std::map<std::string, Setter>& Keys() {
       {"samples", Integer(&PlanRequest::samples)},
       {"friction", Number(&PlanRequest::friction)},
       {"force_limits", Text(&PlanRequest::force_limits)},
+      {"statics_actuation", Text(&PlanRequest::statics_actuation)},
       {"uncertainty", Number(&PlanRequest::uncertainty_position)},
       {"normal_uncertainty", Number(&PlanRequest::uncertainty_normal_angle)},
       {"table", Flag(&PlanRequest::table)},

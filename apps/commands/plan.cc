@@ -146,6 +146,10 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--force-limits", a->request.force_limits,
                   "Force limits of Q_S/Q_F/Q_U: paper (Sec. III-C scalars, default) or statics (the hand's statics)")
       ->check(CLI::IsMember({"statics", "paper"}));
+  cmd->add_option("--statics-actuation", a->request.statics_actuation,
+                  "Under --force-limits statics: hand (its actuators, default) or synergies (the synergy pre-shape's "
+                  "nz synergies drive the hand: the synergy-aware wrench space)")
+      ->check(CLI::IsMember({"hand", "synergies"}));
   cmd->add_option("--table-height", a->request.table_height, "The object rests on a table top at this height [m]");
   cmd->add_flag("--no-table", a->no_table, "No table: the object floats at the origin");
   cmd->add_flag("--no-refine", a->no_refine, "Skip the NLopt refinement");

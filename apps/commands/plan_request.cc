@@ -20,6 +20,7 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   GRASPQ_THROW_UNLESS(limits && *limits != quality::ForceLimitModel::kGiven, "force_limits: expected \"paper\" or "
                       "\"statics\", got \"", r.force_limits, "\"");
   options.scoring.force_limits = *limits;
+  options.scoring.statics_actuation = planner::ParseStaticsActuation(r.statics_actuation);
   options.scoring.uncertainty_position = r.uncertainty_position;
   options.scoring.uncertainty_normal_angle = r.uncertainty_normal_angle;
   options.scoring.uncertainty_object_pose = {r.uncertainty_object_translation, r.uncertainty_object_rotation};

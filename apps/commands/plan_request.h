@@ -24,6 +24,9 @@ struct PlanRequest {
   /// Force limits of the measures: "paper" (Sec. III-C scalars) or "statics" (the hand's statics;
   /// quality/force_limits.h). The planner's default stays paper: see docs/measures.md (issue 22).
   std::string force_limits = "paper";
+  /// force_limits statics: "hand" (its actuators) or "synergies" (the pre-shape's nz synergies:
+  /// the synergy-aware wrench space; ScoringOptions::statics_actuation).
+  std::string statics_actuation = "hand";
   /// robust_qu: contact position uncertainty [m] (default: the closing's contact tolerance) and the floor
   /// of the normal uncertainty [rad] (ScoringOptions::uncertainty_position / uncertainty_normal_angle).
   double uncertainty_position = 1e-3;

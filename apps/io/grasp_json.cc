@@ -209,6 +209,7 @@ const std::vector<std::string>& GraspFieldNames() {
                                                "actuator_transmission",
                                                "actuator_effort_limits",
                                                "actuator_structure",
+                                               "actuator_structure_sign",
                                                "uncertainty"};
   return fields;
 }
@@ -291,7 +292,7 @@ void ReadForceLimits(const json& doc, const Reader& in, double L,
   const bool has_limits = doc.contains("joint_torque_limits");
   const bool has_efforts = doc.contains("actuator_effort_limits");
   for (const char* f : {"joint_torque_limits", "actuator_transmission", "actuator_effort_limits",
-                        "actuator_structure"}) {
+                        "actuator_structure", "actuator_structure_sign"}) {
     if (doc.contains(f) && !has_j) in.Fail(f, "needs hand_jacobian (3·n_c x n_q)");
   }
   std::optional<quality::ForceLimitModel> model;
@@ -378,6 +379,24 @@ void ReadForceLimits(const json& doc, const Reader& in, double L,
   }
   s.effort_lower = -efforts;
   s.effort_upper = efforts;
+  if (doc.contains("actuator_structure_sign")) {  // one-sided structure reactions (joint stops)
+    const json& sign = doc.at("actuator_structure_sign");
+    const Eigen::Index ns = s.structure.cols();
+    if (!sign.is_array() || static_cast<Eigen::Index>(sign.size()) != ns) {
+      in.Fail("actuator_structure_sign", "expected an array of ", ns,
+              " entries (one per column of actuator_structure), got ", Brief(sign));
+    }
+    s.structure_lower = Eigen::VectorXd::Constant(ns, -std::numeric_limits<double>::infinity());
+    s.structure_upper = Eigen::VectorXd::Constant(ns, std::numeric_limits<double>::infinity());
+    for (Eigen::Index b = 0; b < ns; ++b) {
+      const json& v = sign[static_cast<std::size_t>(b)];
+      const std::string path = "actuator_structure_sign[" + std::to_string(b) + "]";
+      if (!v.is_number_integer() || v.get<int>() < -1 || v.get<int>() > 1)
+        in.Fail(path, "expected -1 (s <= 0), 0 (two-sided) or 1 (s >= 0), got ", Brief(v));
+      if (v.get<int>() > 0) s.structure_lower[b] = 0.0;
+      if (v.get<int>() < 0) s.structure_upper[b] = 0.0;
+    }
+  }
   g.statics = std::move(s);
 }
 
@@ -541,6 +560,18 @@ nlohmann::json GraspToJson(const quality::Grasp& grasp) {
       doc["actuator_effort_limits"] = limits(s.effort_upper);
     }
     if (s.structure.cols() > 0) doc["actuator_structure"] = MatrixJson(s.structure);
+    if (s.structure_lower.size() > 0) {  // signs of the one-sided reactions (0 = two-sided)
+      json sign = json::array();
+      for (Eigen::Index b = 0; b < s.structure_lower.size(); ++b) {
+        const bool lo0 = s.structure_lower[b] == 0.0;
+        const bool hi0 = s.structure_upper[b] == 0.0;
+        GRASPQ_DEMAND(!(lo0 && hi0) && (lo0 || std::isinf(s.structure_lower[b])) &&
+                          (hi0 || std::isinf(s.structure_upper[b])),
+                      "grasp JSON: structure bounds other than 0 or infinity cannot be written");
+        sign.push_back(lo0 && !hi0 ? 1 : (hi0 && !lo0 ? -1 : 0));
+      }
+      doc["actuator_structure_sign"] = sign;
+    }
     for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {  // max_force is the cap under statics
       json& k = doc["contacts"][i];
       const bool capped = s.contact_caps.size() > 0 && std::isfinite(s.contact_caps[static_cast<Eigen::Index>(i)]);

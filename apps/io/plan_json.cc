@@ -111,7 +111,9 @@ nlohmann::json GraspJson(const PlanJsonInput& in, const planner::PlannedGrasp& g
   // Issue 22: the force-limit model of the measures, and where the actuator efforts came from.
   j["force_limits"] = {{"model", quality::ToString(g.model.grasp.force_limits)},
                        {"transmission", g.model.statics_transmission},
-                       {"actuator_effort_source", g.model.actuator_effort_source}};
+                       {"actuator_effort_source", g.model.actuator_effort_source},
+                       {"joint_stops", {{"used", g.model.statics_stops_used},
+                                        {"dropped", g.model.statics_stops_dropped}}}};
   j["timings_s"] = {{"quality", g.times.quality}};
   // Feed this to `graspq score` (e.g. jq '.grasps[0].grasp' plan.json | graspq score -).
   j["grasp"] = ScoreableGraspJson(g.model, in.options.scoring, g.measures.q_u_worst.has_value());
@@ -227,6 +229,8 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
         {"cone", {{"model", quality::ToString(o.scoring.cone.model)}, {"edges", o.scoring.cone.edges}}},
         {"force_limits", quality::ToString(o.scoring.force_limits)},
         {"link_force_cap_N", o.scoring.link_force_cap},
+        {"statics_actuation", planner::StaticsActuationName(o.scoring.statics_actuation)},
+        {"joint_stops", o.scoring.joint_stops ? "one-sided reactions at joints on a position limit" : "none"},
         {"max_force", o.scoring.force_limits == quality::ForceLimitModel::kStatics
                           ? "statics: the hand's statics set (joint and actuator efforts); per-link caps"
                           : "realizable normal force from the joint torque limits (per finger)"},

@@ -289,8 +289,10 @@ void PlanningContext::EvaluateInto(double threshold, CandidateEvaluation* out) c
     return;
   }
   auto t0 = Clock::now();
+  std::vector<int> blocked = e.closing.obstacle_links;  // joint stops under force_limits statics
+  blocked.insert(blocked.end(), e.closing.self_blocked_links.begin(), e.closing.self_blocked_links.end());
   e.model = BuildGraspModel(*c.hand, *c.object, c.scene.X_WO, e.closing.X_WH, e.closing.q, e.closing.contacts,
-                            *c.preshape, c.options.scoring);
+                            *c.preshape, c.options.scoring, blocked);
   e.times.kinematics += Since(t0);
   t0 = Clock::now();
   if (c.options.before_objective) c.options.before_objective(*e.model);

@@ -35,6 +35,17 @@ Objective ParseObjective(const std::string& name) {
   throw InputError("unknown objective '" + name + "' (expected qu, qf, qs, pcr, pgr, fc_pgr or robust_qu)");
 }
 
+const char* StaticsActuationName(StaticsActuation actuation) {
+  return actuation == StaticsActuation::kSynergies ? "synergies" : "hand";
+}
+
+StaticsActuation ParseStaticsActuation(const std::string& name) {
+  for (StaticsActuation a : {StaticsActuation::kHand, StaticsActuation::kSynergies}) {
+    if (name == StaticsActuationName(a)) return a;
+  }
+  throw InputError("unknown statics actuation '" + name + "' (expected hand or synergies)");
+}
+
 bool NeedsRobustness(Objective objective) {
   return objective == Objective::kPCR || objective == Objective::kPGR ||
          objective == Objective::kForceClosureThenPGR;
@@ -63,6 +74,8 @@ void ScoringOptions::Validate() const {
   GRASPQ_THROW_UNLESS(!report_uncertainty || force_limits == quality::ForceLimitModel::kPaper,
                       "the worst case under contact uncertainty (robust_qu) needs force limits paper: statics is "
                       "not covered by its bound yet");
+  GRASPQ_THROW_UNLESS(statics_actuation == StaticsActuation::kHand || force_limits == quality::ForceLimitModel::kStatics,
+                      "scoring.statics_actuation = synergies needs force_limits statics");
   GRASPQ_THROW_UNLESS(std::isfinite(link_force_cap) && link_force_cap > 0,
                       "scoring.link_force_cap must be > 0 [N], got ", link_force_cap);
   cone.Validate();
@@ -73,7 +86,8 @@ void ScoringOptions::Validate() const {
 GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::ObjectModel& object,
                            const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_WH,
                            const Eigen::VectorXd& q, const std::vector<HandContact>& contacts,
-                           const PreshapeModel& preshape, const ScoringOptions& options) {
+                           const PreshapeModel& preshape, const ScoringOptions& options,
+                           const std::vector<int>& blocked_links) {
   GRASPQ_THROW_UNLESS(!contacts.empty(), "grasp model: no contacts");
   kinematics::CheckJointVector(hand, q, "grasp joint values");
   const int nc = static_cast<int>(contacts.size());
@@ -136,10 +150,23 @@ GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::Obj
     Eigen::VectorXd caps(nc);
     for (int j = 0; j < nc; ++j)
       caps[j] = fixed_link[static_cast<std::size_t>(j)] ? options.palm_max_force : options.link_force_cap;
-    HandStaticsModel hs = BuildHandStatics(hand, jacobians, limits, caps);
+    HandStaticsOptions so;
+    if (options.statics_actuation == StaticsActuation::kSynergies) {
+      GRASPQ_THROW_UNLESS(preshape.kind() == PreshapeKind::kSynergy,
+                          "scoring.statics_actuation = synergies needs a synergy pre-shape (hand '", hand.name,
+                          "' plans with its actuators: give a hand with a synergy basis or preshape = <basis>)");
+      so.synergies = preshape.matrix();
+    }
+    if (options.joint_stops) {
+      so.stops = JointsAtStops(hand, q);
+      for (const JointStop& b : BlockedLinkStops(hand, blocked_links, so.stops)) so.stops.push_back(b);
+    }
+    HandStaticsModel hs = BuildHandStatics(hand, jacobians, limits, caps, so);
     m.grasp.statics = std::move(hs.statics);
     m.actuator_effort_source = std::move(hs.effort_source);
     m.statics_transmission = hs.transmission;
+    m.statics_stops_used = hs.stops_used;
+    m.statics_stops_dropped = hs.stops_dropped;
   }
 
   // Actuation matrix: contacts moved by the same set of actuators share one group (one row, labelled

@@ -71,6 +71,20 @@ void HandStatics::Validate(int num_contacts) const {
                         "statics.effort_upper[", a, "]: must be >= 0 (or +inf), got ",
                         effort_upper[a]);
   }
+  const Eigen::Index ns = structure.cols();
+  GRASPQ_THROW_UNLESS((structure_lower.size() == 0 && structure_upper.size() == 0) ||
+                          (structure_lower.size() == ns && structure_upper.size() == ns),
+                      "statics.structure_lower/structure_upper: expected ", ns,
+                      " entries each (one per structure column) or none, got ", structure_lower.size(),
+                      " and ", structure_upper.size());
+  for (Eigen::Index b = 0; b < structure_lower.size(); ++b) {
+    GRASPQ_THROW_UNLESS(!std::isnan(structure_lower[b]) && structure_lower[b] <= 0.0,
+                        "statics.structure_lower[", b, "]: must be <= 0 (or -inf), got ",
+                        structure_lower[b]);
+    GRASPQ_THROW_UNLESS(!std::isnan(structure_upper[b]) && structure_upper[b] >= 0.0,
+                        "statics.structure_upper[", b, "]: must be >= 0 (or +inf), got ",
+                        structure_upper[b]);
+  }
   if (contact_caps.size() > 0) {
     GRASPQ_THROW_UNLESS(contact_caps.size() == num_contacts, "statics.contact_caps: expected ",
                         num_contacts, " entries (one per contact), got ", contact_caps.size());

@@ -154,6 +154,14 @@ internal::LpConstraints GroupRows(const Group& g, const std::vector<Contact>& co
         if (std::isfinite(lo) || std::isfinite(hi))
           AddRow(&k, pinv.row(static_cast<Eigen::Index>(a)) * tau, lo, hi);
       }
+      if (statics.structure_lower.size() > 0) {  // one-sided structure reactions (stops)
+        for (std::size_t b = 0; b < n_cols.size(); ++b) {
+          const double lo = statics.structure_lower[n_cols[b]];
+          const double hi = statics.structure_upper[n_cols[b]];
+          if (std::isfinite(lo) || std::isfinite(hi))
+            AddRow(&k, pinv.row(static_cast<Eigen::Index>(t_cols.size() + b)) * tau, lo, hi);
+        }
+      }
     }
   }
   return AddCaps(k, g, contacts, statics, columns);

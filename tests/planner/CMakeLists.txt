@@ -20,6 +20,7 @@ graspq_add_test(planner_tests
     closing_test.cc
     approach_test.cc
     mesh_links_test.cc
+    hand_statics_test.cc
   LIBS graspq::planner)
 
 # End-to-end planning runs (a few seconds each in Release; test names PlannerRun.*, exclude with ctest -E PlannerRun).

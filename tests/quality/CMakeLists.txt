@@ -34,7 +34,7 @@ if(GRASPQ_SANITIZE)
 endif()
 
 graspq_add_test(statics_tests
-  SOURCES statics_force_set_test.cc
+  SOURCES statics_force_set_test.cc statics_synergy_test.cc
   LIBS graspq::quality)
 
 # Exact-arithmetic oracle for Q_ε (CGAL's d-dimensional hull with a rational kernel). CGAL stays in

@@ -61,6 +61,17 @@ Objective ParseObjective(const std::string& name);
 /// True for the objectives that need the robustness measures (pcr, pgr, fc_pgr).
 bool NeedsRobustness(Objective objective);
 
+/// What drives the hand under force_limits = statics.
+enum class StaticsActuation {
+  kHand,       ///< The hand's actuators (or independent joints).
+  kSynergies,  ///< The pre-shape's nz postural synergies.
+};
+
+/// "hand" / "synergies".
+const char* StaticsActuationName(StaticsActuation actuation);
+/// Inverse of StaticsActuationName; throws InputError naming the valid values.
+StaticsActuation ParseStaticsActuation(const std::string& name);
+
 /// Options of the grasp model and the measures.
 struct ScoringOptions {
   double friction = 0.5;  ///< μ of every contact (≥ 0).
@@ -79,6 +90,14 @@ struct ScoringOptions {
   /// the link's structure, not a joint, resists (without it, a force in the null space of Jᵀ is
   /// unbounded). Palm links are capped at palm_max_force. > 0.
   double link_force_cap = 100.0;
+  /// kStatics: what drives the hand. kHand: its actuators (hand_statics.h). kSynergies: the nz
+  /// postural synergies of a synergy pre-shape (the synergy-aware wrench space: τ = S e, Q changes
+  /// with nz); needs a synergy pre-shape (InputError otherwise).
+  StaticsActuation statics_actuation = StaticsActuation::kHand;
+  /// kStatics: joints the closing left at a position limit get a one-sided structure reaction (the
+  /// mechanical stop; JointsAtStops, HandStaticsOptions::stops). What holds an underactuated finger
+  /// whose distal joints have no contact (docs/measures.md).
+  bool joint_stops = true;
   quality::EpsilonOptions epsilon;    ///< Q_ε computation (the same defaults as `graspq score`).
   quality::ContactStiffness contact_stiffness;  ///< Ks for PCR/PGR (default 1000 N/m).
   double min_force = 0.0;             ///< f_min [N] of the PCR margins (≥ 0).
@@ -116,15 +135,20 @@ struct GraspModel {
   /// the transmission was modelled (HandStaticsModel::transmission).
   std::vector<std::string> actuator_effort_source;
   std::string statics_transmission;
+  int statics_stops_used = 0;     ///< One-sided joint stops in the statics (HandStaticsModel).
+  int statics_stops_dropped = 0;  ///< Stops left out (in the span of the actuation).
   quality::RobustnessModel robustness;          ///< Filled for PCR/PGR (see the file comment).
 };
 
 /// Builds the grasp model of the hand at (X_WH, q) with the given contacts (from CloseHand).
+/// `blocked_links`: links the closing stopped on an obstacle or another link (ClosingResult), for the
+/// joint stops of force_limits statics (BlockedLinkStops).
 /// Throws InputError if there are no contacts or sizes differ.
 GraspModel BuildGraspModel(const kinematics::HandModel& hand, const objects::ObjectModel& object,
                            const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_WH,
                            const Eigen::VectorXd& q, const std::vector<HandContact>& contacts,
-                           const PreshapeModel& preshape, const ScoringOptions& options);
+                           const PreshapeModel& preshape, const ScoringOptions& options,
+                           const std::vector<int>& blocked_links = {});
 
 /// Why a candidate was dropped by EvaluateObjective ("" when it was not).
 inline constexpr const char* kRejectDegenerate = "degenerate_wrench_space";

@@ -31,6 +31,7 @@ std::optional<ForceLimitModel> ParseForceLimitModel(const std::string& name);
 ///   |τ_k| ≤ τ̄_k                       for every joint k (joint_torque_limits),
 ///   τ = T e + N s                      for some actuator efforts e and structure torques s,
 ///   effort_lower ≤ e ≤ effort_upper,   (actuators' effort limits)
+///   structure_lower ≤ s ≤ structure_upper (one-sided reactions: a joint at a mechanical stop),
 ///   f_i in its friction cone and, if contact_caps_i is finite, f_n,i ≤ cap_i (‖f_i‖ ≤ cap_i with the
 ///   magnitude bound).
 /// T (nq × n_e): column a is the joint torque per unit effort of actuator a (a tendon's moment arms,
@@ -47,6 +48,11 @@ struct HandStatics {
   Eigen::VectorXd effort_lower;            ///< n_e, ≤ 0 (−∞ allowed) [N or N·m].
   Eigen::VectorXd effort_upper;            ///< n_e, ≥ 0 (+∞ allowed) [N or N·m].
   Eigen::MatrixXd structure;               ///< N, nq × n_s (n_s may be 0).
+  /// n_s bounds of the structure torques s (≤ 0 and ≥ 0; −∞/+∞ = a two-sided reaction such as a
+  /// linkage's), or both empty = every column two-sided. A joint k at its upper stop is the column
+  /// e_k with s ∈ [−∞, 0] (the stop only pushes the joint back), at its lower stop s ∈ [0, +∞].
+  Eigen::VectorXd structure_lower;
+  Eigen::VectorXd structure_upper;
   /// nc per-contact caps [N] (material, fragility or structural limit of the link), +∞ = none;
   /// empty = none at all. Contacts with the same non-empty Contact::link label in one group share
   /// one cap (the smallest of theirs): Σ over the link's contacts of f_n ≤ cap, so that splitting a
