@@ -33,3 +33,9 @@ graspq_add_bench(bench_closing SOURCES closing_bench.cc LIBS graspq::planner gra
 target_compile_definitions(bench_closing PRIVATE GRASPQ_BUNNY_MESH="${GRASPQ_BENCH_CGAL_DIR}/data/meshes/bunny00.off")
 # Simulated grasps per second per core in MuJoCo (docs/simulation.md).
 graspq_add_bench(bench_simulation SOURCES simulation_bench.cc LIBS graspq::simulation graspq::objects)
+# Not a timing benchmark: the measured effect of force_limits paper vs statics on the planner's
+# objective (docs/measures.md, issue 22); a plain program.
+add_executable(force_limits_effect force_limits_effect.cc)
+target_link_libraries(force_limits_effect PRIVATE graspq::planner nlohmann_json::nlohmann_json)
+set_target_properties(force_limits_effect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+graspq_warnings(force_limits_effect)

@@ -22,6 +22,7 @@ graspq_add_test(planner_tests
     approach_test.cc
     mesh_links_test.cc
     closing_advancement_test.cc
+    hand_statics_test.cc
   LIBS graspq::planner graspq::objects)
 # closing_advancement_test.cc tests the closing's internal displacement bounds (planner/src).
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
