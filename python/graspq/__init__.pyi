@@ -178,9 +178,10 @@ class PlanResult:
 def plan(hand: Hand, object: Object, *, objective: str = "qu", grasps: int = 5, time: float = 30.0,
          samples: int = 2000, seed: int = 1, threads: int = 0, friction: float = 0.5,
          force_limits: str = "paper", uncertainty: float = 0.001, normal_uncertainty: float = 0.0,
+         object_translation_uncertainty: float = 0.0, object_rotation_uncertainty: float = 0.0,
          table: bool = True,
          table_height: float = 0.0, refine: bool = True, approach: bool = True, preshape: str = "auto",
-         synergies: int = 0) -> PlanResult: ...
+         synergies: int = 0, statics_actuation: str = "hand", placement: str = "clearance") -> PlanResult: ...
 
 class RankResult:
     @property

@@ -49,6 +49,8 @@ class EpsilonResult:
     support_queries: int
     hull_vertices: int
     hull_facets: int
+    hull_rebuilds: int  # qhull failures recovered by rebuilding the hull in one batch
+    skipped_support_points: int  # support points the hull could not take (bounds stay certified)
     seconds: float
     conventions: Conventions
     def to_dict(self) -> Dict[str, Any]: ...

@@ -162,7 +162,10 @@ TEST(UncertaintyCli, RankSortsByTheWorstCaseAndEqualsScore) {
 
 TEST(UncertaintyCli, PlanRobustQuScoresTheCertifiedWorstCaseThatGraspqScoreReproduces) {
   const std::string hand = std::string("--hand '") + GRASPQ_DATA_DIR + "/hands/parallel_jaw/parallel_jaw.urdf'";
-  const std::string plan = "plan " + hand + " --object box:0.06x0.04x0.08 --samples 300 --grasps 2 --seed 1 --threads 1";
+  // The retreat placement: the clearance placement's grasps of this box have jaw-pad contacts within 0.5 mm of
+  // its edges, where the surface normal varies by 90 degrees over the uncertainty patch (vacuous by design).
+  const std::string plan = "plan " + hand + " --object box:0.06x0.04x0.08 --samples 300 --grasps 2 --seed 1 --threads 1"
+                           " --placement retreat";
   const auto r = RunCli(plan + " --objective robust_qu --uncertainty 0.0005");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);

@@ -151,10 +151,10 @@ def test_plan_robust_qu_equals_cli(data_dir, cli):
     urdf = data_dir / "hands" / "parallel_jaw" / "parallel_jaw.urdf"
     mesh = data_dir / "objects" / "box_60x40x80mm.obj"
     ref = json.loads(cli("plan", "--hand", urdf, "--object", mesh, "--samples", 300, "--grasps", 1, "--seed", 1,
-                         "--threads", 1, "--objective", "robust_qu", "--uncertainty", 0.0005,
+                         "--threads", 1, "--placement", "retreat", "--objective", "robust_qu", "--uncertainty", 0.0005,
                          "--object-translation-uncertainty", 0.0001, "--object-rotation-uncertainty", 0.001).stdout)
     got = graspq.plan(graspq.Hand.load(str(urdf)), graspq.Object.load(str(mesh)), samples=300, grasps=1, seed=1,
-                      threads=1, objective="robust_qu", uncertainty=0.0005, object_translation_uncertainty=0.0001,
+                      threads=1, placement="retreat", objective="robust_qu", uncertainty=0.0005, object_translation_uncertainty=0.0001,
                       object_rotation_uncertainty=0.001)
     assert_json_close(strip_timings(got.to_dict()), strip_timings(ref), skip=TIMING_KEYS)
     assert got.grasps and got.grasps[0].measures["Q_U"]["worst_case"]["status"] == "certified"
