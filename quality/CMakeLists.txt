@@ -22,6 +22,7 @@ graspq_add_library(quality
     src/epsilon.cc
     src/explicit_epsilon.cc
     src/uncertainty.cc
+    src/uncertainty_statics.cc
     src/realizable_forces.cc
     src/svd6.cc
     src/force_limits.cc

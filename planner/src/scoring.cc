@@ -347,7 +347,7 @@ ObjectiveValue EvaluateObjective(const GraspModel& model, Objective objective, c
   v.score = v.epsilon->value;
   if (objective == Objective::kRobustQU) {
     // Theorem 2 of docs/measures.md: every grasp of the uncertainty set has Q_U ≥ L − Δ (σ·(L − Δ) under
-    // statics; a transmission's statics is not certifiable under uncertainty: score 0).
+    // statics; S/U with a non-square transmission or a one-sided stop are not certifiable: score 0).
     // The object-pose uncertainty adds to every contact's angle; a sum at π/2 or above certifies nothing.
     std::vector<quality::ContactUncertainty> u = ContactUncertaintyOf(model, options);
     bool bounded = true;

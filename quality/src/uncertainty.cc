@@ -184,69 +184,6 @@ double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contac
   return shift;
 }
 
-StaticsShift StaticsSupportShift(const WrenchSpaceModel& model, const std::vector<Contact>& contacts,
-                                 const HandStatics& statics, const std::vector<ContactUncertainty>& uncertainty) {
-  GRASPQ_THROW_UNLESS(model.statics != nullptr, "StaticsSupportShift: the wrench space is not force_limits statics");
-  const std::size_t nc = model.contacts.size();
-  GRASPQ_THROW_UNLESS(uncertainty.size() == nc && contacts.size() == nc,
-                      "uncertainty: one entry per contact expected (", nc, "), got ", uncertainty.size());
-  GRASPQ_THROW_UNLESS(statics.angular_jacobians.size() == nc,
-                      "statics.angular_jacobians (hand_angular_jacobian in a grasp file): the worst case under "
-                      "force_limits statics needs the angular Jacobian of every contact's link, got ",
-                      statics.angular_jacobians.size(), " for ", nc, " contacts");
-  StaticsShift out;
-  // S and U keep the balance and effort rows of a transmission or structure: equalities a moved contact
-  // does not keep (docs/measures.md, "Uncertainty under statics").
-  if (model.space != WrenchSpace::kF && !statics.IndependentJoints()) {
-    out.certifiable = false;
-    return out;
-  }
-  const StaticsSpace& space = *model.statics;
-  const double rho = model.conventions.torque_radius;
-  const Eigen::Vector3d& c = model.conventions.reference_point;
-  const Eigen::Index nq = statics.joint_torque_limits.size();
-  // Per contact j: the largest ‖f‖ per unit of its edge coefficients (the edges' length), and per unit ‖f‖
-  // the wrench shift (ContactWrenchShifts for a hard finger) and each joint's torque shift
-  // |J_k·(R − I) f| + |(Δp × J_ω,k)·R f| ≤ (‖J_k‖·2 sin(θ/2) + ‖J_ω,k‖·r)·‖f‖.
-  std::vector<double> edge(nc, 0.0), wrench(nc, 0.0);  // indexed by Grasp::contacts, as StaticsBlock
-  std::vector<Eigen::VectorXd> torque(nc, Eigen::VectorXd::Zero(statics.joint_torque_limits.size()));
-  for (std::size_t j = 0; j < nc; ++j) {
-    const ContactWrenchSet& set = model.contacts[j];
-    const auto i = static_cast<std::size_t>(set.contact_index);
-    const double chord = ChordFactor(uncertainty[i].normal_angle);
-    const double r = uncertainty[i].position;
-    const double arm = (contacts[i].p_WC - c).norm();
-    edge[i] = set.force_bound == ForceBound::kNormal ? std::sqrt(1.0 + set.friction * set.friction) : 1.0;
-    wrench[i] = std::hypot(chord, (r + arm * chord) / rho);
-    torque[i] = statics.jacobians[i].colwise().norm().transpose() * chord +
-                statics.angular_jacobians[i].colwise().norm().transpose() * r;
-  }
-  double scale = 1.0;
-  for (const StaticsBlock& b : space.blocks) {
-    if (!b.bounded) {
-      out.shift = std::numeric_limits<double>::infinity();
-      return out;
-    }
-    double shift = 0.0;
-    Eigen::VectorXd extra = Eigen::VectorXd::Zero(nq);
-    for (int j : b.contacts) {
-      shift = std::max(shift, edge[j] * wrench[j]);
-      extra = extra.cwiseMax(edge[j] * torque[j]);
-    }
-    shift *= b.coefficient_bound;
-    extra *= b.coefficient_bound;
-    out.shift = space.minkowski_sum ? out.shift + shift : std::max(out.shift, shift);
-    for (Eigen::Index k = 0; k < nq; ++k) {
-      const double limit = statics.joint_torque_limits[k];
-      if (std::isfinite(limit) && extra[k] > 0.0) scale = std::min(scale, limit / (limit + extra[k]));
-    }
-  }
-  // Rounding: Δ up (a sum of a few products), σ down.
-  out.shift *= 1.0 + 1e-12;
-  out.scale = scale * (1.0 - 1e-12);
-  return out;
-}
-
 std::optional<double> WorstCaseLowerBound(const WrenchSpaceModel& model, const Grasp& grasp,
                                           const std::vector<ContactUncertainty>& combined, double nominal_lower) {
   const StaticsShift shift = WorstCaseShift(model, grasp, combined);

@@ -210,13 +210,22 @@ TEST(UncertaintyCli, PlanRobustQuScoresTheCertifiedWorstCaseThatGraspqScoreRepro
   const auto ps = RunCli("score -", pg["grasp"].dump());
   ASSERT_EQ(ps.exit_code, 0) << ps.err;
   EXPECT_EQ(json::parse(ps.out)["measures"]["Q_U"]["worst_case"]["lower"], pg["measures"]["Q_U"]["worst_case"]["lower"]);
-  // Under statics the parallel jaw's mimic coupling adds balance rows to GWS_U that a moved contact does not
-  // keep: no candidate is certifiable, each is rejected as such (docs/measures.md, "Uncertainty under statics").
+  // Under statics the parallel jaw's mimic coupling is a square transmission (T = [1] on its one joint):
+  // covered by Lemma 8 (docs/measures.md, "Uncertainty under statics"). The certified worst case scales the
+  // forces (force_scale < 1), is the objective, and `graspq score` reproduces it from the grasp document.
   const auto statics = RunCli(plan + " --objective robust_qu --force-limits statics --uncertainty 0.0005");
   ASSERT_EQ(statics.exit_code, 0) << statics.err;
   const json sd = json::parse(statics.out);
-  EXPECT_TRUE(sd["grasps"].empty());
-  EXPECT_GT(sd["summary"]["rejections"]["worst_case_not_certified"].get<int>(), 0) << sd["summary"].dump();
+  ASSERT_FALSE(sd["grasps"].empty()) << sd["summary"].dump();
+  const json& sg = sd["grasps"][0];
+  const json& sw = sg["measures"]["Q_U"]["worst_case"];
+  EXPECT_EQ(sw["status"], "certified");
+  EXPECT_LT(sw["force_scale"].get<double>(), 1.0);
+  EXPECT_GT(sw["force_scale"].get<double>(), 0.0);
+  EXPECT_EQ(sg["score"].get<double>(), sw["lower"].get<double>());
+  const auto ss = RunCli("score -", sg["grasp"].dump());
+  ASSERT_EQ(ss.exit_code, 0) << ss.err;
+  EXPECT_EQ(json::parse(ss.out)["measures"]["Q_U"]["worst_case"]["lower"], sw["lower"]);
 }
 
 TEST(UncertaintyCli, NoUncertaintyNoWorstCase) {

@@ -125,7 +125,9 @@ double SupportShiftBound(const WrenchSpaceModel& model, const std::vector<Contac
 /// force_limits statics: every grasp of the uncertainty set has h'(u) ≥ scale·(h(u) − shift) for every
 /// unit u, where h is the nominal statics GWS's support (docs/measures.md, "Uncertainty under statics").
 struct StaticsShift {
-  bool certifiable = true;  ///< False for S / U with a transmission or structure (kNotCertifiable).
+  /// False (kNotCertifiable) for S / U when [T N] is not square and invertible (equality balance rows) or
+  /// when a moved contact could push a one-sided reaction (a joint stop) or a zero effort limit across 0.
+  bool certifiable = true;
   double scale = 1.0;       ///< σ ∈ (0, 1].
   double shift = 0.0;       ///< Δ [N].
 };
