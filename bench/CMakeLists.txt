@@ -36,6 +36,6 @@ graspq_add_bench(bench_simulation SOURCES simulation_bench.cc LIBS graspq::simul
 # Not a timing benchmark: the measured effect of force_limits paper vs statics on the planner's
 # objective (docs/measures.md, issue 22); a plain program.
 add_executable(force_limits_effect force_limits_effect.cc)
-target_link_libraries(force_limits_effect PRIVATE graspq::planner nlohmann_json::nlohmann_json)
+target_link_libraries(force_limits_effect PRIVATE graspq::planner graspq::experiments nlohmann_json::nlohmann_json)
 set_target_properties(force_limits_effect PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 graspq_warnings(force_limits_effect)

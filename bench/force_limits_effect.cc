@@ -10,13 +10,13 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
-#include <numeric>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "graspq/common/error.h"
+#include "graspq/experiments/rank_correlation.h"
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/objects/object_model.h"
 #include "graspq/planner/planner.h"
@@ -26,36 +26,6 @@
 namespace {
 
 using graspq::planner::GraspModel;
-
-// Ranks with ties averaged (1-based).
-std::vector<double> Ranks(const std::vector<double>& v) {
-  std::vector<std::size_t> order(v.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-  std::vector<double> r(v.size());
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i;
-    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
-    for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * static_cast<double>(i + j) + 1.0;
-    i = j + 1;
-  }
-  return r;
-}
-
-// Spearman's ρ: Pearson's correlation of the (tie-averaged) ranks.
-double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  const std::vector<double> ra = Ranks(a), rb = Ranks(b);
-  const double n = static_cast<double>(a.size());
-  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n;
-  const double mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < ra.size(); ++i) {
-    sab += (ra[i] - ma) * (rb[i] - mb);
-    saa += (ra[i] - ma) * (ra[i] - ma);
-    sbb += (rb[i] - mb) * (rb[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
-}
 
 double QU(const GraspModel& m) {
   const graspq::quality::EpsilonResult r = graspq::quality::ComputeEpsilon(m.grasp, graspq::quality::WrenchSpace::kU);
@@ -143,8 +113,8 @@ int main(int argc, char** argv) {
         {"hand", hand.name}, {"object", object_path}, {"scale", scale}, {"samples", samples}, {"seed", seed},
         {"candidates_with_contacts", rows.size()},
         {"force_closure", {{"paper", fc_paper}, {"statics", fc_statics}, {"both", fa.size()}}},
-        {"spearman_all", rows.size() > 1 ? Spearman(a, b) : 0.0},
-        {"spearman_both_force_closure", fa.size() > 1 ? Spearman(fa, fb) : 0.0},
+        {"spearman_all", graspq::experiments::SpearmanCorrelation(a, b)},  // null when undefined
+        {"spearman_both_force_closure", graspq::experiments::SpearmanCorrelation(fa, fb)},
         {"top_paper", Top(rows, false, top)},
         {"top_statics", Top(rows, true, top)},
         {"conventions", "Q_U [N] of the planner's default scoring (mu 0.5, linear cone 8 edges, reference = centre of "

@@ -12,6 +12,7 @@ graspq_add_library(experiments
     src/paper_study.cc
     src/paper_observations.cc
     src/progress.cc
+    src/rank_correlation.cc
     src/resources.cc
     src/shard.cc
   PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects graspq::planner

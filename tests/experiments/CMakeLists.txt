@@ -11,6 +11,7 @@ graspq_add_test(experiments_tests
     ordered_stream_test.cc
     paper_study_test.cc
     progress_test.cc
+    rank_correlation_test.cc
     shard_test.cc
     top_k_test.cc
   LIBS graspq::experiments nlohmann_json::nlohmann_json)
