@@ -29,6 +29,8 @@ add_library(graspq_app STATIC
   commands/hand_mjcf.cc
   commands/tool_frame.cc
   commands/study.cc
+  commands/study_validation.cc
+  io/validation_json.cc
   commands/compare_actuation.cc
   commands/rank.cc
   commands/rank_output.cc

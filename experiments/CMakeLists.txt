@@ -15,6 +15,8 @@ graspq_add_library(experiments
     src/rank_correlation.cc
     src/resources.cc
     src/shard.cc
+    src/validation_measures.cc
+    src/validation_summary.cc
   PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects graspq::planner
   # Header-only and used in .cc files only: kept out of the exported interface (the installed package
   # config does not look for nlohmann_json).
@@ -23,4 +25,5 @@ graspq_add_library(experiments
 target_compile_definitions(graspq_experiments PRIVATE
   GRASPQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRASPQ_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_study.gp ${PROJECT_SOURCE_DIR}/scripts/plot_actuation.gp
+        ${PROJECT_SOURCE_DIR}/scripts/plot_validation.gp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/graspq/scripts)

@@ -36,6 +36,8 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected);
 void RegisterRankCommand(CLI::App& app, CommandAction* selected);
 void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected);
 void RegisterStudyCommand(CLI::App& app, CommandAction* selected);
+/// `study validation`, added to the `study` subcommand by RegisterStudyCommand (study_validation.cc).
+void RegisterStudyValidationCommand(CLI::App& study, CommandAction* selected);
 void RegisterViewCommand(CLI::App& app, CommandAction* selected);
 void RegisterDatasetCommand(CLI::App& app, CommandAction* selected);
 void RegisterSimulateCommand(CLI::App& app, CommandAction* selected);

@@ -275,6 +275,7 @@ void RegisterStudyCommand(CLI::App& app, CommandAction* selected) {
       ->group("");  // hidden
   AddFormatOption(*cmd, &a->format);
   cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunStudy(*a, ctx); }; });
+  RegisterStudyValidationCommand(*study, selected);
 }
 
 }  // namespace graspq::app

@@ -40,15 +40,20 @@ graspq_add_test(plan_cli_tests
   LIBS graspq_app)
 add_dependencies(plan_cli_tests graspq_cli)
 
-# `graspq rank`, `graspq compare-actuation`, `graspq study paper` (experiments issue): their own target.
+# `graspq rank`, `graspq compare-actuation`, `graspq study paper` (experiments issue), `study validation` (issue 19): their own target.
 graspq_add_test(experiments_cli_tests
   SOURCES
     rank_cli_test.cc
     rank_records_test.cc
     compare_actuation_cli_test.cc
     study_cli_test.cc
+    study_validation_cli_test.cc
   LIBS graspq_app)
 add_dependencies(experiments_cli_tests graspq_cli)
+if(GRASPQ_SANITIZE)
+  # `study validation` on one object instead of two (study_validation_cli_test.cc).
+  target_compile_definitions(experiments_cli_tests PRIVATE GRASPQ_TEST_SANITIZED=1)
+endif()
 
 # `graspq score`'s robustness fields and PCR / PGR / internal_forces output (robustness issue).
 graspq_add_test(score_robustness_tests
