@@ -53,6 +53,7 @@ struct ValidationArgs {
   simulation::SimulationOptions simulation;
   bool no_plots = false;
   std::string plot_script;
+  std::string start = "open";  // open (as `graspq simulate`) or preshape (the planner's pre-shape)
   int test_fail_grasp = -1;  // fault injection: this grasp index's simulation throws
   OutputFormat format = OutputFormat::kJson;
 };
@@ -121,10 +122,10 @@ std::vector<simulation::SimulationObstacle> SimObstacles(const planner::Planning
 void Simulate(const kinematics::HandModel& hand, const simulation::SimulationObject& object,
               const std::vector<simulation::SimulationObstacle>& obstacles, const planner::PlannedGrasp& g,
               const simulation::SimulationOptions& options, const simulation::MjcfCompiler& compiler,
-              experiments::ValidationRow* row) {
+              bool from_preshape, experiments::ValidationRow* row) {
   simulation::GraspConfiguration config;
   config.X_WH = g.X_WH;
-  config.q_start = hand.open_posture;
+  config.q_start = from_preshape ? g.q_preshape : hand.open_posture;
   const simulation::SimulationResult r = simulation::SimulateGrasp(hand, object, obstacles, config, options, compiler);
   row->tests = static_cast<int>(r.tests.size());
   for (const simulation::SimulationTest& t : r.tests) {
@@ -170,7 +171,7 @@ ObjectRun RunObject(const ValidationArgs& a, const kinematics::HandModel& hand, 
     const auto ts = Clock::now();
     try {
       if (static_cast<int>(i) == a.test_fail_grasp) throw std::runtime_error("injected simulation failure (test)");
-      Simulate(hand, sim_object, obstacles, g, sim_options, compiler, &row);
+      Simulate(hand, sim_object, obstacles, g, sim_options, compiler, a.start == "preshape", &row);
     } catch (const std::exception& e) {
       row.simulated = false;
       if (row.error.empty()) row.error = std::string("simulation: ") + e.what();
@@ -264,6 +265,12 @@ int RunValidation(const ValidationArgs& a, const CommandContext& ctx) {
   summary["objects"] = objects_json;
   summary["conventions"] = ValidationConventionsJson(options);
   summary["simulation"] = ValidationSimulationJson(sim);
+  summary["simulation"]["start"] = a.start == "preshape"
+                                       ? "the hand welded at the planned wrist pose, joints at the planner's pre-shape, "
+                                         "closed by its actuators"
+                                       : "the hand welded at the planned wrist pose, joints at the open posture, closed "
+                                         "by its actuators";
+  summary["simulation"]["start_posture"] = a.start;
   summary.update(ValidationStatisticsJson(stats));
   summary["failures"] = failures;
   summary["result"] = CompletionName(!failures.empty());
@@ -328,6 +335,10 @@ void RegisterStudyValidationCommand(CLI::App& study, CommandAction* selected) {
   cmd->add_option("--pgr-budget", a->pgr_budget, "PCR evaluations of each PGR search (0: no cap)")
       ->capture_default_str();
   AddSimulationOptions(*cmd, a.get());
+  cmd->add_option("--start", a->start, "Simulation start posture: open (the hand's open posture, as `graspq simulate`) "
+                                       "or preshape (the planner's pre-shape of each grasp)")
+      ->check(CLI::IsMember({"open", "preshape"}))
+      ->capture_default_str();
   cmd->add_flag("--no-plots", a->no_plots, "Write the CSV and JSON files only");
   cmd->add_option("--plot-script", a->plot_script, "gnuplot script (default: the bundled scripts/plot_validation.gp)");
   cmd->add_option("--test-fail-grasp", a->test_fail_grasp, "Fault injection for tests: grasp N's simulation fails")

@@ -62,7 +62,6 @@ json ValidationSimulationJson(const simulation::SimulationOptions& o) {
           {"force_factor", o.force_factor}, {"max_displacement", o.max_displacement},
           {"max_rotation", o.max_rotation}, {"hand_density", o.hand_density},
           {"tests", o.tests},
-          {"start", "the hand welded at the planned wrist pose, joints at the open posture, closed by its actuators"},
           {"outcome", "held_fraction = tests passed / tests; success = every test passed"}};
 }
 

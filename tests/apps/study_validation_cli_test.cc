@@ -239,6 +239,7 @@ TEST(StudyValidationCli, BadInputExitsTwoAndWritesNothing) {
       {" --friction -1", "friction"},
       {" --test-time 0", "test_time"},
       {" --tests +x,sideways", "sideways"},
+      {" --start sideways", "--start"},
       {" --objects /no/such/mesh.obj", "--objects"},
       {" --objects box:0x1x1", "box"},
       {" --hand /no/such/hand.urdf", "--hand"},
