@@ -1,6 +1,7 @@
 # Figure of `graspq study validation` (docs/validation.md): reads topk.csv from `dir` and writes topk.png and
 # topk.svg there: the simulated success rate of each measure's top-k grasps per object (averaged over the
-# objects) against k, with the base rate of all grasps ("all") dashed. Called by the CLI as
+# objects) against k, with the base rate (a random pick: the mean of the objects' success rates, column
+# "all") dashed. Called by the CLI as
 #   gnuplot -e "dir='OUT';hand='adaptive_gripper_3f'" plot_validation.gp
 # topk.csv columns: 1 k, then one per measure, then all.
 if (!exists("dir")) dir = "."
@@ -27,6 +28,6 @@ do for [ext in "png svg"] {
   set output dir . "/topk." . ext
   set title "Top-k success by measure, " . hand . " (MuJoCo, all directions held)"
   plot for [i=2:ncols-1] f using 1:i with linespoints lw 2 pt 7 title columnheader(i), \
-       f using 1:ncols with lines dt 2 lw 2 lc rgb "black" title "all grasps"
+       f using 1:ncols with lines dt 2 lw 2 lc rgb "black" title "random pick"
   unset output
 }

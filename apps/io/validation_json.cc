@@ -83,6 +83,7 @@ json ValidationStatisticsJson(const experiments::ValidationStatistics& s) {
             {"failures", s.rows - s.usable},
             {"successes", s.successes},
             {"success_rate", s.success_rate},
+            {"object_success_rate", s.object_success_rate},
             {"mean_held_fraction", s.mean_held_fraction}}},
           {"spearman_against", "held_fraction (ties averaged), over the usable grasps"},
           {"top_k_rule", "per object, the k grasps with the highest value (ties at the k-th value pro rata), success "

@@ -72,6 +72,15 @@ ValidationStatistics ComputeValidationStatistics(const std::vector<ValidationRow
   }
   s.success_rate = s.usable > 0 ? static_cast<double>(s.successes) / s.usable : std::nan("");
   s.mean_held_fraction = s.usable > 0 ? s.mean_held_fraction / s.usable : std::nan("");
+  int objects_with_rows = 0;
+  for (const auto& rows_o : per_object) {
+    if (rows_o.empty()) continue;
+    double n = 0;
+    for (const ValidationRow* r : rows_o) n += r->success ? 1 : 0;
+    s.object_success_rate += n / static_cast<double>(rows_o.size());
+    ++objects_with_rows;
+  }
+  s.object_success_rate = objects_with_rows > 0 ? s.object_success_rate / objects_with_rows : std::nan("");
   const std::vector<std::string>& names = ValidationMeasureNames();
   for (std::size_t m = 0; m < names.size(); ++m) {
     MeasureStatistics ms;
@@ -126,7 +135,7 @@ std::string ValidationTopKCsv(const ValidationStatistics& s) {
   for (std::size_t i = 0; i < s.top_k.size(); ++i) {
     std::vector<std::string> f = {std::to_string(s.top_k[i])};
     for (const MeasureStatistics& m : s.measures) f.push_back(CsvNumber(m.top_k_success[i]));
-    f.push_back(CsvNumber(s.success_rate));
+    f.push_back(CsvNumber(s.object_success_rate));
     out += CsvLine(f);
   }
   return out;

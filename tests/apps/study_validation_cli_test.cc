@@ -171,10 +171,24 @@ TEST(StudyValidationCli, CsvHasEveryMeasureAndTheStatisticsFollowFromIt) {
       ExpectNear(ms["spearman_per_object"][object], NaiveSpearman(qo, ho), kMeasures[m] + " " + object);
     }
   }
-  // Top-k with k ≥ the grasps per object is every grasp: the base rate.
+  // Top-k with k ≥ the grasps per object is every grasp: the base rate, the mean of the objects' success rates.
+  double base = 0;
+  for (const auto& [object, index] : by_object) {
+    double n = 0;
+    for (std::size_t i : index) n += rows[i].at("success") == "1" ? 1 : 0;
+    base += n / static_cast<double>(index.size());
+  }
+  base /= static_cast<double>(by_object.size());
+  EXPECT_NEAR(doc["counts"]["object_success_rate"].get<double>(), base, 1e-12);
   const auto topk = ReadCsv(dir + "/topk.csv");
   ASSERT_EQ(topk.size(), 3u);
   EXPECT_EQ(topk[2].at("k"), "10");
+  for (std::size_t m = 0; m < kMeasures.size(); ++m) {
+    EXPECT_NEAR(std::stod(topk[2].at(kMeasures[m])), base, 1e-12) << kMeasures[m];
+    EXPECT_NEAR(std::stod(topk[1].at(kMeasures[m])), doc["measures"][m]["top_k"][1]["success_rate"].get<double>(),
+                1e-12);
+  }
+  EXPECT_NEAR(std::stod(topk[0].at("all")), base, 1e-12);
 }
 
 // Everything but wall-clock times: the CSV without its *_seconds columns, the JSON without timings_s and the

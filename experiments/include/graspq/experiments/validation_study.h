@@ -85,7 +85,10 @@ struct ValidationStatistics {
   std::vector<int> top_k;
   std::vector<MeasureStatistics> measures;  ///< In ValidationMeasureNames() order.
   int rows = 0, usable = 0, successes = 0;
-  double success_rate = 0;        ///< successes / usable (the base rate: what a random pick achieves).
+  double success_rate = 0;        ///< successes / usable.
+  /// Mean over the objects of their success rate: what a random pick of k grasps per object achieves on
+  /// average (the base rate of MeasureStatistics::top_k_success).
+  double object_success_rate = 0;
   double mean_held_fraction = 0;  ///< Over the usable rows.
 };
 
@@ -99,7 +102,7 @@ ValidationStatistics ComputeValidationStatistics(const std::vector<ValidationRow
 std::string ValidationCsv(const std::vector<ValidationRow>& rows);
 
 /// topk.csv (the plot's data): columns k, then the top-k success rate of each measure, then "all" (the
-/// base rate); one line per k.
+/// base rate, ValidationStatistics::object_success_rate); one line per k.
 std::string ValidationTopKCsv(const ValidationStatistics& statistics);
 
 }  // namespace graspq::experiments
