@@ -23,7 +23,8 @@ std::vector<double> AverageRanks(const std::vector<double>& values) {
   CheckNotNan(values, "ranks: value");
   std::vector<std::size_t> order(values.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
   std::vector<double> r(values.size());
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i;
@@ -35,7 +36,8 @@ std::vector<double> AverageRanks(const std::vector<double>& values) {
 }
 
 double SpearmanCorrelation(const std::vector<double>& a, const std::vector<double>& b) {
-  GRASPQ_THROW_UNLESS(a.size() == b.size(), "Spearman: sizes differ (", a.size(), " and ", b.size(), ")");
+  GRASPQ_THROW_UNLESS(a.size() == b.size(), "Spearman: sizes differ (", a.size(), " and ", b.size(),
+                      ")");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (a.size() < 2) {
     CheckNotNan(a, "Spearman: a");
@@ -56,10 +58,11 @@ double SpearmanCorrelation(const std::vector<double>& a, const std::vector<doubl
   return std::clamp(sab / std::sqrt(saa * sbb), -1.0, 1.0);
 }
 
-double TopKMean(const std::vector<double>& score, const std::vector<double>& outcome, std::size_t k) {
+double TopKMean(const std::vector<double>& score, const std::vector<double>& outcome,
+                std::size_t k) {
   GRASPQ_THROW_UNLESS(k >= 1, "top-k: k must be >= 1, got ", k);
-  GRASPQ_THROW_UNLESS(score.size() == outcome.size(), "top-k: sizes differ (", score.size(), " and ",
-                      outcome.size(), ")");
+  GRASPQ_THROW_UNLESS(score.size() == outcome.size(), "top-k: sizes differ (", score.size(),
+                      " and ", outcome.size(), ")");
   CheckNotNan(score, "top-k: score");
   if (score.empty()) return std::numeric_limits<double>::quiet_NaN();
   k = std::min(k, score.size());

@@ -11,7 +11,8 @@ namespace graspq::experiments {
 namespace {
 
 // The usable rows of `object` ("" = all).
-std::vector<const ValidationRow*> Select(const std::vector<ValidationRow>& rows, const std::string& object) {
+std::vector<const ValidationRow*> Select(const std::vector<ValidationRow>& rows,
+                                         const std::string& object) {
   std::vector<const ValidationRow*> out;
   for (const ValidationRow& r : rows) {
     if (r.Usable() && (object.empty() || r.object == object)) out.push_back(&r);
@@ -29,8 +30,8 @@ double Spearman(const std::vector<const ValidationRow*>& rows, std::size_t measu
 }
 
 // Mean over the objects of TopKMean(measure, outcome, k) within each object.
-double MeanTopK(const std::vector<std::vector<const ValidationRow*>>& per_object, std::size_t measure, int k,
-                bool success) {
+double MeanTopK(const std::vector<std::vector<const ValidationRow*>>& per_object,
+                std::size_t measure, int k, bool success) {
   double sum = 0;
   int n = 0;
   for (const auto& rows : per_object) {
@@ -50,7 +51,8 @@ double MeanTopK(const std::vector<std::vector<const ValidationRow*>>& per_object
 
 bool ValidationRow::Usable() const {
   if (!simulated || !error.empty() || tests == 0) return false;
-  return std::all_of(measures.values.begin(), measures.values.end(), [](double v) { return std::isfinite(v); });
+  return std::all_of(measures.values.begin(), measures.values.end(),
+                     [](double v) { return std::isfinite(v); });
 }
 
 ValidationStatistics ComputeValidationStatistics(const std::vector<ValidationRow>& rows,
@@ -59,7 +61,8 @@ ValidationStatistics ComputeValidationStatistics(const std::vector<ValidationRow
   ValidationStatistics s;
   s.top_k = top_k;
   for (const ValidationRow& r : rows) {
-    if (std::find(s.objects.begin(), s.objects.end(), r.object) == s.objects.end()) s.objects.push_back(r.object);
+    if (std::find(s.objects.begin(), s.objects.end(), r.object) == s.objects.end())
+      s.objects.push_back(r.object);
   }
   const std::vector<const ValidationRow*> all = Select(rows, "");
   std::vector<std::vector<const ValidationRow*>> per_object;
@@ -80,7 +83,8 @@ ValidationStatistics ComputeValidationStatistics(const std::vector<ValidationRow
     s.object_success_rate += n / static_cast<double>(rows_o.size());
     ++objects_with_rows;
   }
-  s.object_success_rate = objects_with_rows > 0 ? s.object_success_rate / objects_with_rows : std::nan("");
+  s.object_success_rate =
+      objects_with_rows > 0 ? s.object_success_rate / objects_with_rows : std::nan("");
   const std::vector<std::string>& names = ValidationMeasureNames();
   for (std::size_t m = 0; m < names.size(); ++m) {
     MeasureStatistics ms;
@@ -102,8 +106,9 @@ std::string ValidationCsv(const std::vector<ValidationRow>& rows) {
     header.push_back(n);
     header.push_back(n + "_status");
   }
-  for (const char* h : {"pgr_evaluated", "pgr_budget_hit", "simulated", "tests", "held", "held_fraction", "success",
-                        "max_displacement", "settle_displacement", "error", "measure_seconds", "simulation_seconds"}) {
+  for (const char* h : {"pgr_evaluated", "pgr_budget_hit", "simulated", "tests", "held",
+                        "held_fraction", "success", "max_displacement", "settle_displacement",
+                        "error", "measure_seconds", "simulation_seconds"}) {
     header.push_back(h);
   }
   std::string out = CsvLine(header);
@@ -116,10 +121,12 @@ std::string ValidationCsv(const std::vector<ValidationRow>& rows) {
       f.push_back(has ? r.measures.status[m] : "not_computed");
     }
     for (const std::string& v :
-         {std::to_string(r.measures.pgr_evaluated), std::string(r.measures.pgr_budget_hit ? "1" : "0"),
-          std::string(r.simulated ? "1" : "0"), std::to_string(r.tests), std::to_string(r.held),
-          CsvNumber(r.HeldFraction()), std::string(r.success ? "1" : "0"), CsvNumber(r.max_displacement),
-          CsvNumber(r.settle_displacement), r.error, CsvNumber(r.measure_seconds), CsvNumber(r.simulation_seconds)}) {
+         {std::to_string(r.measures.pgr_evaluated),
+          std::string(r.measures.pgr_budget_hit ? "1" : "0"), std::string(r.simulated ? "1" : "0"),
+          std::to_string(r.tests), std::to_string(r.held), CsvNumber(r.HeldFraction()),
+          std::string(r.success ? "1" : "0"), CsvNumber(r.max_displacement),
+          CsvNumber(r.settle_displacement), r.error, CsvNumber(r.measure_seconds),
+          CsvNumber(r.simulation_seconds)}) {
       f.push_back(v);
     }
     out += CsvLine(f);

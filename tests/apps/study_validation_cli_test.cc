@@ -1,6 +1,7 @@
-// `graspq study validation`: a small run (the parallel jaw on two box/cylinder primitives, a few grasps,
-// short simulations): one CSV row per simulated grasp with every measure, statistics that an independent
-// recomputation from the CSV reproduces, determinism, failure rows, and bad input exiting 2 without output.
+// `graspq study validation`: a small run (the parallel jaw on two box/cylinder primitives, a few
+// grasps, short simulations): one CSV row per simulated grasp with every measure, statistics that
+// an independent recomputation from the CSV reproduces, determinism, failure rows, and bad input
+// exiting 2 without output.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,13 +23,15 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 const std::string kJaw = std::string(GRASPQ_DATA_DIR) + "/hands/parallel_jaw/parallel_jaw.urdf";
-const std::vector<std::string> kMeasures = {"q_s", "q_f", "q_u", "q_f_statics", "q_u_statics", "pcr", "pgr", "q_unit"};
+const std::vector<std::string> kMeasures = {"q_s",         "q_f", "q_u", "q_f_statics",
+                                            "q_u_statics", "pcr", "pgr", "q_unit"};
 #if defined(GRASPQ_TEST_SANITIZED)
 const std::string kObjects = "box:0.04x0.06x0.09";  // ~10x slower: one object
 #else
 const std::string kObjects = "box:0.04x0.06x0.09,cylinder:0.03x0.1";
 #endif
-// Short simulated times and a test force of twice the weight: some grasps fail (the statistics are defined).
+// Short simulated times and a test force of twice the weight: some grasps fail (the statistics are
+// defined).
 const std::string kRun = " --hand '" + kJaw + "' --objects " + kObjects +
                          " --grasps 4 --samples 300 --seed 3 --top-k 1,2,10 --k 2"
                          " --close-time 0.3 --settle-time 0.1 --test-time 0.3 --no-plots";
@@ -52,7 +55,8 @@ std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& path)
   std::vector<std::map<std::string, std::string>> out;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::map<std::string, std::string> r;
-    for (std::size_t c = 0; c < rows[0].size(); ++c) r[rows[0][c]] = c < rows[i].size() ? rows[i][c] : "";
+    for (std::size_t c = 0; c < rows[0].size(); ++c)
+      r[rows[0][c]] = c < rows[i].size() ? rows[i][c] : "";
     out.push_back(r);
   }
   return out;
@@ -73,7 +77,8 @@ double NaiveSpearman(const std::vector<double>& a, const std::vector<double>& b)
     return r;
   };
   const std::vector<double> ra = ranks(a), rb = ranks(b);
-  const double n = static_cast<double>(a.size()), mean = (n + 1) / 2;  // tie-averaged ranks keep the mean
+  const double n = static_cast<double>(a.size()),
+               mean = (n + 1) / 2;  // tie-averaged ranks keep the mean
   double sab = 0, saa = 0, sbb = 0;
   for (std::size_t i = 0; i < ra.size(); ++i) {
     sab += (ra[i] - mean) * (rb[i] - mean);
@@ -83,7 +88,8 @@ double NaiveSpearman(const std::vector<double>& a, const std::vector<double>& b)
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::nan("");
 }
 
-// Top-k mean: every item weighted by the share of the k places it gets, its tie group sharing what is left.
+// Top-k mean: every item weighted by the share of the k places it gets, its tie group sharing what
+// is left.
 double NaiveTopK(const std::vector<double>& q, const std::vector<double>& outcome, std::size_t k) {
   k = std::min(k, q.size());
   double sum = 0;
@@ -168,10 +174,12 @@ TEST(StudyValidationCli, CsvHasEveryMeasureAndTheStatisticsFollowFromIt) {
         qo.push_back(q[i]);
         ho.push_back(held[i]);
       }
-      ExpectNear(ms["spearman_per_object"][object], NaiveSpearman(qo, ho), kMeasures[m] + " " + object);
+      ExpectNear(ms["spearman_per_object"][object], NaiveSpearman(qo, ho),
+                 kMeasures[m] + " " + object);
     }
   }
-  // Top-k with k ≥ the grasps per object is every grasp: the base rate, the mean of the objects' success rates.
+  // Top-k with k ≥ the grasps per object is every grasp: the base rate, the mean of the objects'
+  // success rates.
   double base = 0;
   for (const auto& [object, index] : by_object) {
     double n = 0;
@@ -185,14 +193,14 @@ TEST(StudyValidationCli, CsvHasEveryMeasureAndTheStatisticsFollowFromIt) {
   EXPECT_EQ(topk[2].at("k"), "10");
   for (std::size_t m = 0; m < kMeasures.size(); ++m) {
     EXPECT_NEAR(std::stod(topk[2].at(kMeasures[m])), base, 1e-12) << kMeasures[m];
-    EXPECT_NEAR(std::stod(topk[1].at(kMeasures[m])), doc["measures"][m]["top_k"][1]["success_rate"].get<double>(),
-                1e-12);
+    EXPECT_NEAR(std::stod(topk[1].at(kMeasures[m])),
+                doc["measures"][m]["top_k"][1]["success_rate"].get<double>(), 1e-12);
   }
   EXPECT_NEAR(std::stod(topk[0].at("all")), base, 1e-12);
 }
 
-// Everything but wall-clock times: the CSV without its *_seconds columns, the JSON without timings_s and the
-// output paths.
+// Everything but wall-clock times: the CSV without its *_seconds columns, the JSON without
+// timings_s and the output paths.
 std::string DeterministicCsv(const std::string& path) {
   auto rows = experiments::ParseCsv(Slurp(path), path);
   std::string out;
@@ -224,7 +232,8 @@ TEST(StudyValidationCli, DeterministicGivenTheSeed) {
 
 TEST(StudyValidationCli, AFailedGraspIsARowAndTheRunGoesOn) {
   const std::string dir = Dir("validation_fail");
-  const CliResult r = RunCli("study validation --out '" + dir + "'" + kRun + " --test-fail-grasp 1");
+  const CliResult r =
+      RunCli("study validation --out '" + dir + "'" + kRun + " --test-fail-grasp 1");
   ASSERT_EQ(r.exit_code, 3) << r.err;
   const json doc = json::parse(r.out);
   const auto rows = ReadCsv(dir + "/grasps.csv");
@@ -233,7 +242,8 @@ TEST(StudyValidationCli, AFailedGraspIsARowAndTheRunGoesOn) {
     if (row.at("grasp") != "1") continue;
     ++failed;
     EXPECT_EQ(row.at("simulated"), "0");
-    EXPECT_NE(row.at("error").find("injected simulation failure"), std::string::npos) << row.at("error");
+    EXPECT_NE(row.at("error").find("injected simulation failure"), std::string::npos)
+        << row.at("error");
   }
   EXPECT_EQ(failed, static_cast<int>(doc["objects"].size()));
   EXPECT_EQ(doc["counts"]["failures"], failed);
@@ -244,7 +254,8 @@ TEST(StudyValidationCli, AFailedGraspIsARowAndTheRunGoesOn) {
 
 TEST(StudyValidationCli, BadInputExitsTwoAndWritesNothing) {
   const std::string dir = Dir("validation_bad");
-  const std::string base = "study validation --out '" + dir + "' --hand '" + kJaw + "' --objects box:0.05x0.05x0.05";
+  const std::string base =
+      "study validation --out '" + dir + "' --hand '" + kJaw + "' --objects box:0.05x0.05x0.05";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {" --grasps 0", "--grasps"},
       {" --samples 0", "--samples"},

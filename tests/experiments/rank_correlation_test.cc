@@ -27,9 +27,11 @@ TEST(SpearmanCorrelation, MonotoneIsPlusOrMinusOne) {
 TEST(SpearmanCorrelation, HandComputedWithTies) {
   // ranks a = {1, 2.5, 2.5, 4}, b = {1, 2, 3, 4}: Σ dadb = 4.5, Σ da² = 4.5, Σ db² = 5 → √0.9.
   EXPECT_NEAR(SpearmanCorrelation({1, 2, 2, 3}, {1, 2, 3, 4}), std::sqrt(0.9), 1e-15);
-  // A binary outcome: a = {0.1, 0.4, 0.35, 0.8}, b = {0, 0, 1, 1}: ranks {1, 3, 2, 4} and {1.5, 1.5, 3.5, 3.5};
-  // Σ dadb = (−1.5)(−1) + (0.5)(−1) + (−0.5)(1) + (1.5)(1) = 2, Σ da² = 5, Σ db² = 4 → 2/√20.
-  EXPECT_NEAR(SpearmanCorrelation({0.1, 0.4, 0.35, 0.8}, {0, 0, 1, 1}), 2.0 / std::sqrt(20.0), 1e-15);
+  // A binary outcome: a = {0.1, 0.4, 0.35, 0.8}, b = {0, 0, 1, 1}: ranks {1, 3, 2, 4} and
+  // {1.5, 1.5, 3.5, 3.5}; Σ dadb = (−1.5)(−1) + (0.5)(−1) + (−0.5)(1) + (1.5)(1) = 2, Σ da² = 5, Σ
+  // db² = 4 → 2/√20.
+  EXPECT_NEAR(SpearmanCorrelation({0.1, 0.4, 0.35, 0.8}, {0, 0, 1, 1}), 2.0 / std::sqrt(20.0),
+              1e-15);
 }
 
 TEST(SpearmanCorrelation, UndefinedIsNan) {
@@ -44,8 +46,8 @@ TEST(TopKMean, TiesAtTheCutCountProRata) {
   const std::vector<double> score = {5, 3, 3, 3, 1}, outcome = {1, 0, 1, 1, 0};
   EXPECT_DOUBLE_EQ(TopKMean(score, outcome, 1), 1.0);
   EXPECT_DOUBLE_EQ(TopKMean(score, outcome, 2), (1.0 + 2.0 / 3.0) / 2.0);  // 1 place for 3 tied
-  EXPECT_DOUBLE_EQ(TopKMean(score, outcome, 4), 3.0 / 4.0);                 // all three tied fit
-  EXPECT_DOUBLE_EQ(TopKMean(score, outcome, 10), 3.0 / 5.0);                // clamped to 5
+  EXPECT_DOUBLE_EQ(TopKMean(score, outcome, 4), 3.0 / 4.0);                // all three tied fit
+  EXPECT_DOUBLE_EQ(TopKMean(score, outcome, 10), 3.0 / 5.0);               // clamped to 5
 }
 
 TEST(TopKMean, DoesNotDependOnInputOrder) {

@@ -23,6 +23,7 @@ double SpearmanCorrelation(const std::vector<double>& a, const std::vector<doubl
 /// with weight m / t each (the expectation over a uniformly random order of the tied items, so that
 /// the result does not depend on the input order). k larger than the number of items is clamped.
 /// NaN for no items. Throws InputError if k < 1, the sizes differ or a score is NaN.
-double TopKMean(const std::vector<double>& score, const std::vector<double>& outcome, std::size_t k);
+double TopKMean(const std::vector<double>& score, const std::vector<double>& outcome,
+                std::size_t k);
 
 }  // namespace graspq::experiments
