@@ -63,7 +63,7 @@ double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// One object: loaded model, label and planning scene.
+// One object of --objects: its spec, label (the CSV's object column) and model.
 struct StudyObject {
   std::string spec, label;
   std::unique_ptr<objects::ObjectModel> model;

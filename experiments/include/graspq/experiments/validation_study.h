@@ -16,26 +16,23 @@
 namespace graspq::experiments {
 
 /// Names of the study's measures, in the order of ValidationMeasures::values and the CSV columns:
-///  q_s, q_f, q_u            — the planner's (force_limits paper) Q_S, Q_F, Q_U [N];
-///  q_f_statics, q_u_statics — Q_F, Q_U with force_limits statics (the grasp model rebuilt with
-///                             ScoringOptions::force_limits = statics, hand actuation) [N];
-///  pcr, pgr                 — PCR of the all-sticking grasp and PGR (exact PCR; PGR with the
-///  scoring's
-///                             evaluation budget) [N];
-///  q_unit                   — the unit-force Ferrari–Canny baseline: every contact's normal force
-///  bound
-///                             f_max = 1 and Q over GWS_S (the convex hull of the union of the
-///                             contacts' unit-normal-force cones), as GraspIt!'s epsilon quality
-///                             [dimensionless].
-/// Not force closure / degenerate is 0 for the ε-measures, as the measures define it.
+///  - q_s, q_f, q_u: the planner's Q_S, Q_F, Q_U (force_limits paper) [N];
+///  - q_f_statics, q_u_statics: Q_F, Q_U with force_limits statics (the grasp model rebuilt with
+///    ScoringOptions::force_limits = statics, hand actuation) [N];
+///  - pcr, pgr: PCR of the all-sticking grasp and PGR (the scoring's PCR method; PGR with the
+///    scoring's evaluation budget) [N];
+///  - q_unit: the unit-force Ferrari–Canny baseline: every contact's normal force bound f_max = 1
+///    and Q over GWS_S (the convex hull of the union of the contacts' unit-normal-force cones), as
+///    GraspIt!'s epsilon quality [dimensionless].
+/// Not force closure, degenerate or undecided is 0 for the ε-measures.
 const std::vector<std::string>& ValidationMeasureNames();
 
 /// The measures of one grasp.
 struct ValidationMeasures {
   std::vector<double> values;  ///< One per ValidationMeasureNames() entry (NaN where it threw).
-  std::vector<std::string>
-      status;         ///< EpsilonStatus / PcrStatus / PgrStatus name, or "numerical_failure".
-  std::string error;  ///< what() of the first measure that threw ("" if none).
+  /// EpsilonStatus / PcrStatus / PgrStatus name, or "numerical_failure".
+  std::vector<std::string> status;
+  std::string error;            ///< what() of the first measure that threw ("" if none).
   long long pgr_evaluated = 0;  ///< PCR evaluations of the PGR search.
   bool pgr_budget_hit = false;  ///< The PGR stopped at its evaluation budget (a lower bound).
 };
