@@ -165,6 +165,26 @@ inline std::vector<Eigen::VectorXd> Vertices(const Eigen::MatrixXd& A_in, const 
   return out;
 }
 
+/// The wrenches Σ_j x_j w_j of the vertices x ∈ R^n of {x : rows·x ≤ rhs, A_eq x = 0} (the first nl entries
+/// of x are the edge coefficients of the generators w; the rest are efforts or structure torques).
+inline std::vector<Vector6d> VertexWrenches(const std::vector<Eigen::RowVectorXd>& rows, const std::vector<double>& rhs,
+                                            const Eigen::MatrixXd& A_eq, const std::vector<Vector6d>& w, int nl,
+                                            int n) {
+  Eigen::MatrixXd A_in(static_cast<Eigen::Index>(rows.size()), n);
+  Eigen::VectorXd b_in(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    A_in.row(static_cast<Eigen::Index>(r)) = rows[r];
+    b_in[static_cast<Eigen::Index>(r)] = rhs[r];
+  }
+  std::vector<Vector6d> out;
+  for (const Eigen::VectorXd& x : Vertices(A_in, b_in, A_eq)) {
+    Vector6d sum = Vector6d::Zero();
+    for (int j = 0; j < nl; ++j) sum += x[j] * w[j];
+    out.push_back(sum);
+  }
+  return out;
+}
+
 inline double HullQ(const std::vector<Vector6d>& pts) {
   Eigen::MatrixXd M(6, static_cast<Eigen::Index>(pts.size()));
   for (std::size_t i = 0; i < pts.size(); ++i) M.col(static_cast<Eigen::Index>(i)) = pts[i];

@@ -156,19 +156,7 @@ std::vector<Vector6d> FingerWrenchVertices(const Case& c, const std::vector<int>
       A_eq(q, nl) = -1.0 / (1.0 + 0.4 * q);
     }
   }
-  Eigen::MatrixXd A_in(static_cast<Eigen::Index>(rows.size()), n);
-  Eigen::VectorXd b_in(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    A_in.row(static_cast<Eigen::Index>(r)) = rows[r];
-    b_in[static_cast<Eigen::Index>(r)] = rhs[r];
-  }
-  std::vector<Vector6d> out;
-  for (const Eigen::VectorXd& x : Vertices(A_in, b_in, A_eq)) {
-    Vector6d sum = Vector6d::Zero();
-    for (int j = 0; j < nl; ++j) sum += x[j] * w[j];
-    out.push_back(sum);
-  }
-  return out;
+  return VertexWrenches(rows, rhs, A_eq, w, nl, n);
 }
 
 double ReferenceQ(const Case& c, const Eigen::VectorXd& limits, bool tendon, double effort,

@@ -168,19 +168,7 @@ std::vector<Vector6d> SynergyWrenchVertices(const Case& c, const Eigen::VectorXd
   A_eq.leftCols(nl) = tau;
   A_eq.middleCols(nl, nz) = -S;
   for (int b = 0; b < ns; ++b) A_eq(upper_stops[b], nl + nz + b) = -1.0;
-  Eigen::MatrixXd A_in(static_cast<Eigen::Index>(rows.size()), n);
-  Eigen::VectorXd b_in(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    A_in.row(static_cast<Eigen::Index>(r)) = rows[r];
-    b_in[static_cast<Eigen::Index>(r)] = rhs[r];
-  }
-  std::vector<Vector6d> out;
-  for (const Eigen::VectorXd& x : Vertices(A_in, b_in, A_eq)) {
-    Vector6d sum = Vector6d::Zero();
-    for (int j = 0; j < nl; ++j) sum += x[j] * w[j];
-    out.push_back(sum);
-  }
-  return out;
+  return VertexWrenches(rows, rhs, A_eq, w, nl, n);
 }
 
 // GWS_S under synergies (each contact alone: its force polytope in (λ_i, σ, s), then the hull of the
