@@ -190,21 +190,15 @@ void ReportSummary(const planner::PlanResult& r, benchmark::State& state) {
   }
 }
 
-// Args: {object, hand, threads, sampler}. One PlanGrasps run of GRASPQ_BENCH_PLAN_SAMPLES samples (default 200),
-// objective Q_U, no refinement or approach check. Counters: samples/s and dfc/s (distinct force-closure grasps
-// per second of sampling wall time, PlanSummary), dfc and fc counts (deterministic: the same for 1 and 2
-// threads), best_qu, r_<reason> = fraction of the samples rejected for that reason, t_<phase> = share of the
-// summed thread time.
-void BM_PlanYield(benchmark::State& state) {
+/// PlanGrasps of the object state.range(0) on a table with the hand state.range(1) and `options`, once per
+/// iteration; the last run's summary becomes the counters (ReportSummary).
+void RunPlan(benchmark::State& state, const planner::PlannerOptions& options) {
   const objects::ObjectModel* object = RealObject(static_cast<int>(state.range(0)));
   if (object == nullptr) {
     state.SkipWithError("mesh not found (libcgal-demo's data.tar.gz, extracted by bench/CMakeLists.txt)");
     return;
   }
   const auto& hand = NamedHand(static_cast<int>(state.range(1)));
-  planner::PlannerOptions options = YieldOptions(static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
-  options.max_samples = EnvInt("GRASPQ_BENCH_PLAN_SAMPLES", 200);
-  options.time_limit = 3600;
   const planner::PlanningScene scene = planner::ObjectOnTable(*object, 0.0);
   planner::PlanResult r;
   for (auto _ : state) {
@@ -212,6 +206,18 @@ void BM_PlanYield(benchmark::State& state) {
     benchmark::DoNotOptimize(r.grasps.size());
   }
   ReportSummary(r, state);
+}
+
+// Args: {object, hand, threads, sampler}. One PlanGrasps run of GRASPQ_BENCH_PLAN_SAMPLES samples (default 200),
+// objective Q_U, no refinement or approach check. Counters: samples/s and dfc/s (distinct force-closure grasps
+// per second of sampling wall time, PlanSummary), dfc and fc counts (deterministic: the same for 1 and 2
+// threads), best_qu, r_<reason> = fraction of the samples rejected for that reason, t_<phase> = share of the
+// summed thread time.
+void BM_PlanYield(benchmark::State& state) {
+  planner::PlannerOptions options = YieldOptions(static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
+  options.max_samples = EnvInt("GRASPQ_BENCH_PLAN_SAMPLES", 200);
+  options.time_limit = 3600;
+  RunPlan(state, options);
 }
 BENCHMARK(BM_PlanYield)
     ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {1, 2}, {0, 1}})
@@ -224,23 +230,11 @@ BENCHMARK(BM_PlanYield)
 // GRASPQ_BENCH_PLAN_TIME seconds (default 1) and no binding sample budget, 2 threads: best_qu is the best Q_U
 // found in that time (issue 17: at 10 s it must not be lower than with the old sampler).
 void BM_PlanTimeBudget(benchmark::State& state) {
-  const objects::ObjectModel* object = RealObject(static_cast<int>(state.range(0)));
-  if (object == nullptr) {
-    state.SkipWithError("mesh not found (libcgal-demo's data.tar.gz, extracted by bench/CMakeLists.txt)");
-    return;
-  }
-  const auto& hand = NamedHand(static_cast<int>(state.range(1)));
   planner::PlannerOptions options = YieldOptions(2, static_cast<int>(state.range(2)));
   options.refinement.enabled = true;
   options.max_samples = 100000000;
   options.time_limit = EnvDouble("GRASPQ_BENCH_PLAN_TIME", 1.0);
-  const planner::PlanningScene scene = planner::ObjectOnTable(*object, 0.0);
-  planner::PlanResult r;
-  for (auto _ : state) {
-    r = planner::PlanGrasps(hand, *object, scene, options);
-    benchmark::DoNotOptimize(r.grasps.size());
-  }
-  ReportSummary(r, state);
+  RunPlan(state, options);
 }
 BENCHMARK(BM_PlanTimeBudget)
     ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1}})
