@@ -29,6 +29,7 @@
 #include "io/output.h"
 #include "io/plots.h"
 #include "io/reproducer.h"
+#include "io/simulation_json.h"
 #include "io/validation_json.h"
 
 namespace graspq::app {
@@ -300,7 +301,9 @@ int RunValidation(const ValidationArgs& a, const CommandContext& ctx) {
   summary["hand"] = {{"name", hand.name}, {"urdf", hand_path}};
   summary["objects"] = objects_json;
   summary["conventions"] = ValidationConventionsJson(options);
-  summary["simulation"] = ValidationSimulationJson(sim);
+  // The protocol's conventions as `graspq simulate` records them in its reports, plus what the study adds.
+  summary["simulation"] = SimulationConventionsJson(sim);
+  summary["simulation"]["outcome"] = "held_fraction = tests passed / tests; success = every test passed";
   summary["simulation"]["start"] =
       a.start == "preshape"
           ? "the hand welded at the planned wrist pose, joints at the planner's pre-shape, "

@@ -67,25 +67,6 @@ json ValidationConventionsJson(const planner::PlannerOptions& o) {
   };
 }
 
-json ValidationSimulationJson(const simulation::SimulationOptions& o) {
-  return {{"friction", o.friction},
-          {"condim", o.condim},
-          {"timestep", o.timestep},
-          {"integrator", o.integrator},
-          {"cone", o.cone},
-          {"solver", o.solver},
-          {"iterations", o.iterations},
-          {"close_time", o.close_time},
-          {"settle_time", o.settle_time},
-          {"test_time", o.test_time},
-          {"force_factor", o.force_factor},
-          {"max_displacement", o.max_displacement},
-          {"max_rotation", o.max_rotation},
-          {"hand_density", o.hand_density},
-          {"tests", o.tests},
-          {"outcome", "held_fraction = tests passed / tests; success = every test passed"}};
-}
-
 json ValidationStatisticsJson(const experiments::ValidationStatistics& s) {
   json measures = json::array();
   for (const experiments::MeasureStatistics& m : s.measures) {

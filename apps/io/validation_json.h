@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// summary.json of `graspq study validation` (docs/validation.md): the conventions of every
-/// measure, the simulation protocol, and each measure's Spearman ρ and top-k success rates.
+/// measure and each measure's Spearman ρ and top-k success rates (the simulation protocol's conventions are
+/// SimulationConventionsJson's, simulation_json.h).
 
 #include <string>
 #include <vector>
@@ -10,7 +11,6 @@
 
 #include "graspq/experiments/validation_study.h"
 #include "graspq/planner/planner.h"
-#include "graspq/simulation/grasp_simulation.h"
 
 namespace graspq::app {
 
@@ -30,9 +30,6 @@ struct ValidationObjectRecord {
 /// The conventions block: force limits of each measure, torque scale, cone, reference point,
 /// friction, the planner's options and the unit-force baseline's definition.
 nlohmann::json ValidationConventionsJson(const planner::PlannerOptions& options);
-
-/// The simulation options as the study ran them.
-nlohmann::json ValidationSimulationJson(const simulation::SimulationOptions& options);
 
 /// The statistics: counts, base rates, and per measure {measure, spearman, spearman_per_object,
 /// top_k: [{k, success_rate, held_fraction}]}.
