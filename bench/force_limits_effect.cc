@@ -5,6 +5,7 @@
 // Not a timing benchmark (no Google Benchmark): a reproducible measurement, docs/measures.md.
 //
 //   build/bench/force_limits_effect HAND.urdf OBJECT [--scale S] [--samples N] [--seed S] [--top K]
+//                                           [--adaptive-closing block_link|quasi_static]
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -61,17 +62,19 @@ nlohmann::json Top(std::vector<Row> rows, bool by_statics, int k) {
 int main(int argc, char** argv) {
   try {
     GRASPQ_THROW_UNLESS(argc >= 3, "usage: force_limits_effect HAND.urdf OBJECT [--scale S] [--samples N] "
-                        "[--seed S] [--top K]");
+                        "[--seed S] [--top K] [--adaptive-closing block_link|quasi_static]");
     const std::string urdf = argv[1], object_path = argv[2];
     double scale = 1.0;
     int samples = 1000, top = 5;
     std::uint64_t seed = 1;
+    std::string adaptive = "block_link";
     for (int i = 3; i + 1 < argc; i += 2) {
       const std::string flag = argv[i], value = argv[i + 1];
       if (flag == "--scale") scale = std::stod(value);
       else if (flag == "--samples") samples = std::stoi(value);
       else if (flag == "--seed") seed = std::stoull(value);
       else if (flag == "--top") top = std::stoi(value);
+      else if (flag == "--adaptive-closing") adaptive = value;
       else throw graspq::InputError("unknown option " + flag);
     }
     const graspq::kinematics::HandModel hand = graspq::kinematics::LoadHand(urdf);
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
     options.max_samples = samples;
     options.seed = seed;
     options.threads = 1;
+    options.closing.adaptive = graspq::planner::ParseAdaptiveClosing(adaptive);
     graspq::planner::ScoringOptions statics = options.scoring;
     statics.force_limits = graspq::quality::ForceLimitModel::kStatics;
     const graspq::planner::PlanningContext ctx(hand, object, scene, options);
@@ -111,6 +115,7 @@ int main(int argc, char** argv) {
     }
     const nlohmann::json out = {
         {"hand", hand.name}, {"object", object_path}, {"scale", scale}, {"samples", samples}, {"seed", seed},
+        {"adaptive_closing", graspq::planner::AdaptiveClosingName(options.closing.adaptive)},
         {"candidates_with_contacts", rows.size()},
         {"force_closure", {{"paper", fc_paper}, {"statics", fc_statics}, {"both", fa.size()}}},
         {"spearman_all", graspq::experiments::SpearmanCorrelation(a, b)},  // null when undefined

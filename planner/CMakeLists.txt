@@ -5,6 +5,7 @@ graspq_add_library(planner
     src/backend.cc
     src/clearance.cc
     src/closing.cc
+    src/least_distance.cc
     src/link_motion_bound.cc
     src/conservative_advancement.cc
     src/collision.cc

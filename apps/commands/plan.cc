@@ -161,6 +161,11 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
                   "How sampled pre-grasps are made collision-free: clearance (default: the open hand comes in along "
                   "its approach axis to the first touch, then backs off a little) or retreat (before issue 17)")
       ->check(CLI::IsMember({"clearance", "retreat"}));
+  cmd->add_option("--adaptive-closing", a->request.adaptive_closing,
+                  "How an adaptive finger closes once a link touches: block_link (default: the link and every joint "
+                  "moving it stop) or quasi_static (the tendon keeps pulling; touching links stick or slip by "
+                  "Coulomb friction until the finger is in static equilibrium; docs/planner.md)")
+      ->check(CLI::IsMember({"block_link", "quasi_static"}));
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
   AddPackagePathOption(*cmd, &a->package_path);
   cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "

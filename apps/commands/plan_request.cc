@@ -29,6 +29,7 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   options.preshape.mode = r.preshape;
   options.preshape.synergies = r.synergies;
   options.placement = planner::ParsePlacementMode(r.placement);
+  options.closing.adaptive = planner::ParseAdaptiveClosing(r.adaptive_closing);
   options.Validate();
   return options;
 }

@@ -44,6 +44,9 @@ struct PlanRequest {
   /// How sampled pre-grasps are made collision-free: "clearance" (default) or "retreat" (before issue 17);
   /// planner::PlacementMode.
   std::string placement = "clearance";
+  /// How adaptive fingers close after a touch: "block_link" (default) or "quasi_static";
+  /// planner::AdaptiveClosing.
+  std::string adaptive_closing = "block_link";
 };
 
 /// The planner options of a request, validated (throws InputError naming the option).

@@ -296,7 +296,7 @@ void PlanningContext::EvaluateInto(double threshold, CandidateEvaluation* out) c
     }
     e.times.preshape += Since(t0);
   }
-  e.closing = CloseHand(*c.hand, *c.object, *c.collision, e.sample.X_WH, q_pre, c.options.closing);
+  e.closing = CloseHand(*c.hand, *c.object, *c.collision, e.sample.X_WH, q_pre, ClosingOptionsFor(c.options));
   e.times.closing += e.closing.stats.collision_seconds;
   e.times.kinematics += e.closing.stats.kinematics_seconds;
   if (e.closing.status == ClosingStatus::kPreshapeHitsObject ||
@@ -648,6 +648,13 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
   }
   sum.total_seconds = Since(t_start);
   return result;
+}
+
+ClosingOptions ClosingOptionsFor(const PlannerOptions& o) {
+  ClosingOptions closing = o.closing;
+  closing.friction = o.scoring.friction;
+  if (o.scoring.cone.model == quality::ConeModel::kLinear) closing.friction *= std::cos(M_PI / o.scoring.cone.edges);
+  return closing;
 }
 
 }  // namespace graspq::planner

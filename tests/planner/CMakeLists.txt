@@ -22,9 +22,12 @@ graspq_add_test(planner_tests
     approach_test.cc
     mesh_links_test.cc
     closing_advancement_test.cc
+    least_distance_test.cc
+    closing_quasi_static_test.cc
     hand_statics_test.cc
   LIBS graspq::planner graspq::objects)
-# closing_advancement_test.cc tests the closing's internal displacement bounds (planner/src).
+# closing_advancement_test.cc, least_distance_test.cc and closing_quasi_static_test.cc use internals of the
+# closing (planner/src).
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 if(GRASPQ_SANITIZE)
   target_compile_definitions(planner_tests PRIVATE GRASPQ_TEST_SANITIZED=1)

@@ -16,7 +16,10 @@
 ///     collision-free fraction (resolution step/2^bisection_iterations in both methods), and the coordinates
 ///     that move the hit link are blocked: the link stops,
 ///     the joints distal to it keep closing (adaptive underactuated wrapping; a non-adaptive actuator
-///     stops entirely, as ClosingVelocity defines). Joints stop at their limits.
+///     stops entirely, as ClosingVelocity defines). Joints stop at their limits. With
+///     AdaptiveClosing::kQuasiStatic, a link of an adaptive finger that touches the object is not blocked:
+///     the tendon keeps pulling and the step is projected onto the motions its touching links allow
+///     (sticking or, past the Coulomb cone, slipping), until the finger is in static equilibrium.
 ///     Rigid couplings (non-adaptive actuators, e.g. the two mimic jaws of a parallel gripper) would stop
 ///     at the first touch and never squeeze an object that is not exactly centred. With
 ///     `wrist_compliance`, the first link of such an actuator that touches the object becomes an anchor:
@@ -55,8 +58,38 @@ enum class ClosingMethod {
 /// "fixed_step", "conservative_advancement".
 const char* ClosingMethodName(ClosingMethod method);
 
+/// How an adaptive (underactuated) finger goes on once one of its links touches the object
+/// (docs/planner.md, "Closing model").
+enum class AdaptiveClosing {
+  /// The touching link stops, with every joint that moves it; the joints distal to it keep closing.
+  /// A finger whose distal link touches first stops with free proximal joints: under `statics` force
+  /// limits its force set is {0} (no equilibrium, Birglen & Gosselin's ejection).
+  kBlockLink,
+  /// Quasi-static frictionless closing: the actuators keep pulling and the finger's joints move along
+  /// the projection of the closing direction onto the motions that keep every touching link out of the
+  /// object (and joints within their limits): distal links slide on the surface and distal joints give
+  /// way while proximal ones close, until the closing direction lies in the cone of the contact normals
+  /// and joint stops — a static equilibrium of the tendons against frictionless contacts.
+  kQuasiStatic,
+};
+
+/// "block_link", "quasi_static".
+const char* AdaptiveClosingName(AdaptiveClosing mode);
+/// Parses AdaptiveClosingName; throws InputError naming the accepted values.
+AdaptiveClosing ParseAdaptiveClosing(const std::string& name);
+
 /// Options of CloseHand.
 struct ClosingOptions {
+  /// See AdaptiveClosing.
+  AdaptiveClosing adaptive = AdaptiveClosing::kBlockLink;
+  /// kQuasiStatic: touching links slide without friction (true), or stick at the contact point while
+  /// the force that holds them there is inside the Coulomb cone of `friction` and slip otherwise (false).
+  bool frictionless_sliding = false;
+  /// kQuasiStatic: Coulomb friction coefficient of the stick–slip test, ≥ 0 (the planner passes the
+  /// scoring friction, scaled by the linear cone's inscribed ratio).
+  double friction = 0.5;
+  /// kQuasiStatic: a finger has settled when its projected step is below this fraction of a step.
+  double settle_fraction = 0.02;
   /// See ClosingMethod. The fixed step stays the default: conservative advancement agrees with it but is
   /// not faster on the bundled hands (docs/planner.md, "Closing speed").
   ClosingMethod method = ClosingMethod::kFixedStep;
@@ -83,7 +116,7 @@ struct ClosingOptions {
 
 /// Outcome of CloseHand.
 enum class ClosingStatus {
-  kClosed,               ///< Every finger blocked or at its limits.
+  kClosed,               ///< Every finger blocked, at its limits or (kQuasiStatic) in equilibrium.
   kPreshapeHitsObject,   ///< The pre-shape already intersects the object.
   kPreshapeHitsObstacle, ///< The pre-shape already intersects an obstacle.
   kStepLimit,            ///< max_steps reached before the hand stopped (the state reached is kept).
@@ -108,6 +141,8 @@ struct ClosingStats {
   int collision_checks = 0;   ///< Link-vs-object/obstacle/link tests and distance bounds (CollisionScene calls).
   FclQueryCounts fcl;         ///< Narrow-phase FCL calls (collide, distance) behind those tests.
   int fk_evaluations = 0;     ///< Forward-kinematics evaluations.
+  int sliding_steps = 0;      ///< kQuasiStatic: steps projected onto the touching links' constraints.
+  int sliding_fallbacks = 0;  ///< kQuasiStatic: links that could not slide and were blocked instead.
   double collision_seconds = 0;   ///< Time in FCL (collision, distance) and surface queries.
   double kinematics_seconds = 0;  ///< Time in forward kinematics and closing velocities.
 };

@@ -99,6 +99,12 @@ struct PlannerOptions {
   void Validate() const;
 };
 
+/// The closing options the planner runs CloseHand with: options.closing, with the quasi-static
+/// closing's stick–slip friction set from the scoring (μ, times cos(π/m) for a linear cone of m edges:
+/// the inscribed cone the measures use, so a finger the closing holds by friction is held within the
+/// cone the statics check).
+ClosingOptions ClosingOptionsFor(const PlannerOptions& options);
+
 /// Per-phase timings [s], summed over worker threads (CPU-like).
 struct PhaseTimes {
   double sampling = 0;    ///< Drawing candidates, including the clearance placement's FK and FCL distances.
