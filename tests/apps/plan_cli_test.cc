@@ -185,6 +185,27 @@ TEST(PlanCli, PlacementIsRecordedAndTheRetreatSamplerStaysSelectable) {
   EXPECT_NE(bad.err.find("--placement"), std::string::npos) << bad.err;
 }
 
+// The quasi-static closing applies to adaptive actuators only: the parallel jaw (one rigid coupling)
+// closes exactly as with block_link, and the run records the closing model and its friction.
+TEST(PlanCli, AdaptiveClosingIsRecordedAndLeavesRigidCouplingsAlone) {
+  const auto block = RunCli(kJawOnBox + " --no-approach --no-refine");
+  const auto qs = RunCli(kJawOnBox + " --no-approach --no-refine --adaptive-closing quasi_static");
+  ASSERT_EQ(block.exit_code, 0) << block.err;
+  ASSERT_EQ(qs.exit_code, 0) << qs.err;
+  const json b = json::parse(block.out), q = json::parse(qs.out);
+  EXPECT_EQ(b["options"]["closing"]["adaptive"], "block_link");
+  EXPECT_EQ(q["options"]["closing"]["adaptive"], "quasi_static");
+  EXPECT_NEAR(q["options"]["closing"]["friction"].get<double>(), 0.5 * std::cos(M_PI / 8), 1e-12);
+  ASSERT_EQ(b["grasps"].size(), q["grasps"].size());
+  for (std::size_t i = 0; i < b["grasps"].size(); ++i) {
+    EXPECT_EQ(b["grasps"][i]["joint_values"], q["grasps"][i]["joint_values"]);
+    EXPECT_EQ(b["grasps"][i]["score"], q["grasps"][i]["score"]);
+  }
+  const auto bad = RunCli(kJawOnBox + " --adaptive-closing sliding");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--adaptive-closing"), std::string::npos) << bad.err;
+}
+
 TEST(PlanCli, TableFormatListsTheGrasps) {
   const auto r = RunCli(kJawOnBox + " --format table");
   ASSERT_EQ(r.exit_code, 0) << r.err;
