@@ -8,6 +8,7 @@
 #include "graspq/quality/epsilon.h"
 #include "graspq/quality/wrench_space.h"
 #include "io/grasp_json.h"
+#include "io/plan_json.h"
 #include "io/reproducer.h"
 #include "io/uncertainty_json.h"
 
@@ -124,7 +125,12 @@ void ScoreHand(const Candidate& c, const RankScoring& s, json* item) {
                         {"max_force", e.model ? json(e.model->grasp.contacts[j].max_force) : json(nullptr)}});
   }
   (*item)["hand"] = g.hand_path;
+  (*item)["sidecar"] = g.hand->sidecar_path;
   (*item)["object"] = g.object_spec;
+  (*item)["object_scale"] = g.object_scale;
+  (*item)["object_repair_mode"] = g.repair_mode;
+  (*item)["obstacles"] = ObstaclesJson(g.scene.obstacles);
+  (*item)["friction"] = g.options.scoring.friction;
   if (g.object->report().repair.surface != objects::SurfaceSource::kInput) {
     // The surface the evaluation used, when it is not the file as given (repaired or alpha-wrap proxy).
     (*item)["object_repair"] = ObjectRepairJson(*g.object);

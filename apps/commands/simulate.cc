@@ -48,7 +48,7 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
                   "object along 6 directions (docs/simulation.md)");
   auto a = std::make_shared<SimulateArgs>();
   simulation::SimulationOptions& o = a->options;
-  cmd->add_option("result", a->result, "A `graspq plan` output (JSON; - for stdin)")->required();
+  cmd->add_option("result", a->result, "A `graspq plan` output or a `graspq rank` ranked list with hand configurations (JSON; - for stdin)")->required();
   cmd->add_option("--grasp", a->grasp, "Grasp index (0-based, in the document's order) or all")->capture_default_str();
   cmd->add_option("--out", a->out, "Also write the JSON report to this file (atomically)");
   cmd->add_option("--friction", a->friction, "Contact friction mu (default: the plan's conventions.friction)")

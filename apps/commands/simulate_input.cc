@@ -73,6 +73,11 @@ std::string Locate(const std::string& path, const std::string& working_dir, cons
   return path;
 }
 
+bool IsRankOutput(const json& doc) {
+  return doc.is_object() && doc.contains("graspq") && doc["graspq"].is_object() &&
+         doc["graspq"].value("command", json()) == "rank";
+}
+
 void RefuseOtherDocuments(const json& doc, const std::string& source) {
   const bool h5 = source.size() > 3 && source.compare(source.size() - 3, 3, ".h5") == 0;
   GRASPQ_THROW_UNLESS(!h5, source, ": dataset shards (.h5) are not supported by `graspq simulate` yet; simulate a "
@@ -82,13 +87,9 @@ void RefuseOtherDocuments(const json& doc, const std::string& source) {
   GRASPQ_THROW_UNLESS(!grasp_file, source,
                       ": a grasp document with contacts only; simulation needs a hand configuration (wrist pose and "
                       "joint values of a hand model), as in a `graspq plan` output");
-  const bool rank = doc.contains("graspq") && doc["graspq"].is_object() &&
-                    doc["graspq"].value("command", json()) == "rank";
-  GRASPQ_THROW_UNLESS(!rank, source, ": `graspq rank` outputs are not supported by `graspq simulate` yet; simulate a "
-                      "`graspq plan` output");
   GRASPQ_THROW_UNLESS(doc.value("command", json()) == "plan" && doc.contains("grasps") && doc["grasps"].is_array(),
-                      source, ": not a `graspq plan` output ({\"command\": \"plan\", \"grasps\": [...]}); simulation "
-                      "needs a hand configuration per grasp");
+                      source, ": neither a `graspq plan` output ({\"command\": \"plan\", \"grasps\": [...]}) nor a "
+                      "`graspq rank` ranked list; simulation needs a hand configuration per grasp");
 }
 
 std::vector<simulation::SimulationObstacle> Obstacles(const json& list, const std::string& where) {
@@ -125,9 +126,107 @@ json MeasureValues(const json& measures) {
   return out;
 }
 
+void FillSimulationObject(const std::string& spec, const Eigen::Isometry3d& X_WO, SimulationProblem* p) {
+  simulation::SimulationObject& so = p->sim_object;
+  so.name = spec;
+  so.vertices_O = p->object->mesh().vertices;
+  so.triangles = p->object->mesh().triangles;
+  so.mass = p->object->mass_properties().mass;
+  so.p_OCm = p->object->mass_properties().p_OCm;
+  so.I_Cm_O = p->object->mass_properties().I_Cm_O;
+  so.X_WO = X_WO;
+}
+
+// A `graspq rank` ranked list: its hand-configuration records (hand, sidecar, object with its scale and
+// repair mode, X_WO, obstacles, friction, wrist_pose, q). The selected records must share the hand, the
+// object and the scene: one simulation problem per run.
+SimulationProblem ReadRankProblem(const json& doc, const std::string& source, const std::string& grasp) {
+  GRASPQ_THROW_UNLESS(doc.contains("candidates") && doc["candidates"].is_array(), source,
+                      ": a `graspq rank` output without its ranked list (\"candidates\": rank with --top K or "
+                      "without --stream)");
+  const json& cands = doc["candidates"];
+  SimulationProblem p;
+  p.grasp_count = static_cast<int>(cands.size());
+  GRASPQ_THROW_UNLESS(p.grasp_count > 0, source, ": the ranked list is empty: nothing to simulate");
+  auto where = [&](int i) { return source + ": candidates[" + std::to_string(i) + "]"; };
+  auto is_hand = [&](int i) {
+    const json& c = cands[static_cast<std::size_t>(i)];
+    return c.is_object() && c.value("kind", json()) == "hand" && c.contains("wrist_pose") && c.contains("q");
+  };
+  std::vector<int> chosen;
+  if (grasp == "all") {
+    for (int i = 0; i < p.grasp_count; ++i) {
+      if (is_hand(i) && cands[static_cast<std::size_t>(i)].value("status", json()) == "ok") chosen.push_back(i);
+    }
+    GRASPQ_THROW_UNLESS(!chosen.empty(), source, ": no ranked candidate is a hand configuration that touched the "
+                        "object; contact sets cannot be simulated: simulation needs a hand configuration (wrist pose "
+                        "and joint values of a hand model)");
+  } else {
+    chosen = SelectGrasps(grasp, p.grasp_count, source);
+    for (int i : chosen) {
+      GRASPQ_THROW_UNLESS(is_hand(i), where(i), ": a contact set; simulation needs a hand configuration (wrist pose "
+                          "and joint values of a hand model)");
+    }
+  }
+  const json& first = cands[static_cast<std::size_t>(chosen.front())];
+  const std::string w0 = where(chosen.front());
+  auto scene_of = [](const json& c) {
+    json key = json::array();
+    for (const char* f : {"hand", "sidecar", "object", "object_scale", "object_repair_mode", "X_WO", "obstacles",
+                          "friction"}) {
+      key.push_back(c.value(f, json()));
+    }
+    return key;
+  };
+  for (int i : chosen) {
+    GRASPQ_THROW_UNLESS(scene_of(cands[static_cast<std::size_t>(i)]) == scene_of(first), where(i),
+                        ": another hand, object or scene than ", w0,
+                        "; `graspq simulate` simulates one hand and object per run: select with --grasp N");
+  }
+  const std::string doc_dir = fs::path(source).parent_path().string();
+  const std::string urdf = Text(Field(first, "hand", w0), w0 + ".hand");
+  const std::string urdf_path = Locate(urdf, "", doc_dir);
+  GRASPQ_THROW_UNLESS(IsFile(urdf_path), w0, ".hand: hand URDF '", urdf, "' not found (tried as given and beside ",
+                      source, ")");
+  const std::string sidecar = first.contains("sidecar") ? Text(first["sidecar"], w0 + ".sidecar") : "";
+  p.hand = std::make_unique<kinematics::HandModel>(
+      kinematics::LoadHand(urdf_path, HandLoadOptions(Locate(sidecar, "", doc_dir), {})));
+  const std::string spec = Text(Field(first, "object", w0), w0 + ".object");
+  ObjectLoadArgs load;
+  if (first.contains("object_repair_mode")) load.repair = Text(first["object_repair_mode"], w0 + ".object_repair_mode");
+  const double scale = first.contains("object_scale") ? Number(first["object_scale"], w0 + ".object_scale") : 1.0;
+  const std::string located = Locate(spec, "", doc_dir);
+  const HandScale hand_scale = ComputeHandScale(*p.hand);
+  p.object = std::make_unique<objects::ObjectModel>(
+      LoadObjectWithOptions(IsFile(located) ? located : spec, load, scale, &hand_scale, w0 + ".object"));
+  FillSimulationObject(spec, Pose(Field(first, "X_WO", w0), w0 + ".X_WO"), &p);
+  if (first.contains("obstacles")) p.obstacles = Obstacles(first["obstacles"], w0 + ".obstacles");
+  if (first.contains("friction")) p.friction = Number(first["friction"], w0 + ".friction");
+  for (int i : chosen) {
+    const json& c = cands[static_cast<std::size_t>(i)];
+    PlannedHandConfiguration h;
+    h.index = i;
+    h.rank = c.value("rank", json());
+    h.X_WH = Pose(c["wrist_pose"], where(i) + ".wrist_pose");
+    h.q = Numbers(c["q"], where(i) + ".q", p.hand->nq());
+    h.measures = MeasureValues(c.value("measures", json()));
+    p.grasps.push_back(h);
+  }
+  p.source = {{"file", source},
+              {"command", "rank"},
+              {"hand", {{"name", p.hand->name}, {"urdf", urdf_path}, {"sidecar", p.hand->sidecar_path}}},
+              {"object",
+               {{"argument", spec},
+                {"scale", scale},
+                {"repair", load.repair},
+                {"triangles", p.object->triangle_count()}}}};
+  return p;
+}
+
 }  // namespace
 
 SimulationProblem ReadSimulationProblem(const json& doc, const std::string& source, const std::string& grasp) {
+  if (IsRankOutput(doc)) return ReadRankProblem(doc, source, grasp);
   RefuseOtherDocuments(doc, source);
   SimulationProblem p;
   const json& problem = Field(doc, "problem", source);
@@ -175,14 +274,7 @@ SimulationProblem ReadSimulationProblem(const json& doc, const std::string& sour
                         ": the object reloaded from '", spec, "' has ", p.object->triangle_count(),
                         " triangles, the plan's had ", object["triangles"].dump(), " (changed file?)");
   }
-  simulation::SimulationObject& so = p.sim_object;
-  so.name = spec;
-  so.vertices_O = p.object->mesh().vertices;
-  so.triangles = p.object->mesh().triangles;
-  so.mass = p.object->mass_properties().mass;
-  so.p_OCm = p.object->mass_properties().p_OCm;
-  so.I_Cm_O = p.object->mass_properties().I_Cm_O;
-  so.X_WO = Pose(Field(problem, "X_WO", where), where + ".X_WO");
+  FillSimulationObject(spec, Pose(Field(problem, "X_WO", where), where + ".X_WO"), &p);
   if (problem.contains("obstacles")) p.obstacles = Obstacles(problem["obstacles"], where + ".obstacles");
 
   // Conventions of the measures (the simulation's defaults).

@@ -1,6 +1,8 @@
 #pragma once
 /// \file
-/// What `graspq simulate` reads: a `graspq plan` output, turned back into the hand, the object, the
+/// What `graspq simulate` reads: a `graspq plan` output or a `graspq rank` ranked list (its hand-configuration
+/// records: hand, sidecar, object with scale and repair mode, X_WO, obstacles, friction, wrist_pose, q; the
+/// selected records must share hand, object and scene), turned back into the hand, the object, the
 /// scene's obstacles and each grasp's hand configuration. The hand and object are reloaded as the plan
 /// loaded them (problem.hand: urdf, sidecar, package_path; problem.object: argument, with the applied
 /// scale and the repair mode of problem.object.repair).
@@ -44,7 +46,8 @@ struct SimulationProblem {
 
 /// Reads `doc` (from file `source`). `grasp` is "all" or a 0-based index.
 /// \throws InputError with exit-2 messages: a grasp document (contacts only: "simulation needs a hand
-///         configuration"), a rank output or dataset shard (not supported: named), a malformed field,
+///         configuration"; also a contact-set record of a rank output), a dataset shard (not supported:
+///         named), rank records of different hands, objects or scenes, a malformed field,
 ///         missing files, an object that reloads differently from the plan's (triangle count).
 SimulationProblem ReadSimulationProblem(const nlohmann::json& doc, const std::string& source,
                                         const std::string& grasp);

@@ -139,6 +139,8 @@ const HandGroup& CandidateParser::Group(const json& h, const std::string& where)
   HandGroup g;
   g.hand_path = hand_path;
   g.object_spec = object;
+  g.object_scale = scale;
+  g.repair_mode = settings_.repair;
   kinematics::LoadOptions lo;
   lo.sidecar_path = sidecar;
   g.hand = std::make_unique<kinematics::HandModel>(kinematics::LoadHand(hand_path, lo));

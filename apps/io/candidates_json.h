@@ -34,6 +34,8 @@ struct HandGroup {
   planner::PlannerOptions options;
   std::unique_ptr<planner::PlanningContext> context;
   std::string hand_path, object_spec;
+  double object_scale = 1.0;      ///< object_scale as given (mesh units → m)
+  std::string repair_mode;        ///< the object's repair mode (rank's --repair)
 };
 
 /// One candidate, parsed and validated.

@@ -150,20 +150,25 @@ nlohmann::json ScoreableGraspJson(const planner::GraspModel& m, const planner::S
   return j;
 }
 
+nlohmann::json ObstaclesJson(const std::vector<planner::Obstacle>& obstacles) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& ob : obstacles) {
+    if (ob.type == planner::Obstacle::Type::kHalfspace) {
+      out.push_back({{"name", ob.name}, {"type", "halfspace"}, {"normal", Vec3(ob.normal_W)}, {"offset", ob.offset}});
+    } else {
+      out.push_back({{"name", ob.name}, {"type", "box"}, {"size", Vec3(ob.size)}, {"pose", PoseJson(ob.X_WB)}});
+    }
+  }
+  return out;
+}
+
 nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
   const auto& r = in.result;
   const auto& s = r.summary;
   const auto& o = in.options;
   nlohmann::json grasps = nlohmann::json::array();
   for (const auto& g : r.grasps) grasps.push_back(GraspJson(in, g));
-  nlohmann::json obstacles = nlohmann::json::array();
-  for (const auto& ob : in.scene.obstacles) {
-    if (ob.type == planner::Obstacle::Type::kHalfspace) {
-      obstacles.push_back({{"name", ob.name}, {"type", "halfspace"}, {"normal", Vec3(ob.normal_W)}, {"offset", ob.offset}});
-    } else {
-      obstacles.push_back({{"name", ob.name}, {"type", "box"}, {"size", Vec3(ob.size)}, {"pose", PoseJson(ob.X_WB)}});
-    }
-  }
+  const nlohmann::json obstacles = ObstaclesJson(in.scene.obstacles);
   std::size_t fc = 0;
   for (const auto& g : r.grasps) fc += g.force_closure ? 1 : 0;
   std::string message;

@@ -40,6 +40,11 @@ struct PlanJsonInput {
 nlohmann::json ScoreableGraspJson(const planner::GraspModel& model, const planner::ScoringOptions& scoring,
                                   bool with_uncertainty = false);
 
+/// A scene's obstacles as `graspq plan` writes them in problem.obstacles (and `graspq rank` in its
+/// hand-configuration records): [{"name", "type": "halfspace", "normal", "offset"} | {"name", "type":
+/// "box", "size", "pose"}], read back by `graspq simulate` and `graspq view`.
+nlohmann::json ObstaclesJson(const std::vector<planner::Obstacle>& obstacles);
+
 /// The whole `graspq plan` JSON document (without the pose conventions, which AddPoseConventions adds).
 nlohmann::json PlanResultToJson(const PlanJsonInput& input);
 

@@ -51,6 +51,13 @@ std::string Write(const std::string& name, const std::string& text) {
 // Short simulated times: the test takes about a second.
 const std::string kShort = " --close-time 0.3 --settle-time 0.1 --test-time 0.3";
 
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
 json Simulate(const std::string& args, int expected_exit = 0) {
   const auto r = RunCli("simulate " + args);
   EXPECT_EQ(r.exit_code, expected_exit) << r.err;
@@ -147,6 +154,71 @@ TEST(SimulateCli, SimulatesARealPlanOutput) {
   ASSERT_EQ(r["grasps"].size(), 1u);
   EXPECT_EQ(r["grasps"][0]["tests"].size(), 6u);
   EXPECT_GT(r["grasps"][0]["steps"].get<long>(), 0);
+}
+
+// A plan's grasps fed to `graspq rank` as hand configurations (close: false, the plan's table) and the
+// ranked list simulated: the same outcome per grasp as simulating the plan (paths, poses and joint values
+// go through rank's records; displacements agree to 1e-9 m, every test outcome exactly). Contact sets in
+// the ranked list are skipped by --grasp all and refused by index; records of another object are refused.
+TEST(SimulateCli, RankOutputOfAPlanSimulatesLikeThePlan) {
+  const std::string dir = ScratchDir();
+  const auto plan = RunCli("plan --hand '" + kJaw + "' --object box:0.06x0.07x0.05 --grasps 2 --samples 150 "
+                           "--no-refine --no-approach --threads 1 --quiet --out '" + dir + "rank_src_plan.json'");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const json doc = json::parse(plan.out);
+  ASSERT_FALSE(doc["grasps"].empty());
+  json cands = json::array();
+  for (std::size_t i = 0; i < doc["grasps"].size(); ++i) {
+    const json& g = doc["grasps"][i];
+    cands.push_back({{"id", "g" + std::to_string(i)}, {"wrist_pose", g["wrist_pose"]}, {"q", g["q"]}, {"close", false}});
+  }
+  cands.push_back({{"id", "contacts"}, {"contacts", {{{"position", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"friction", 0.5}}}}, {"torque_radius", 0.05}});
+  const json input = {{"defaults", {{"hand", kJaw}, {"object", "box:0.06x0.07x0.05"}, {"table_height", 0.0}}},
+                      {"candidates", cands}};
+  const std::string cfile = Write("rank_cands.json", input.dump());
+  const auto rank = RunCli("rank '" + cfile + "' --sort-by Q_U --out '" + dir + "ranked'");
+  ASSERT_EQ(rank.exit_code, 0) << rank.err;
+  const std::string ranked = dir + "ranked.json";
+  const json from_plan = Simulate("'" + dir + "rank_src_plan.json' --grasp all" + kShort);
+  const json from_rank = Simulate("'" + ranked + "' --grasp all" + kShort);
+  ASSERT_TRUE(from_plan.is_object());
+  ASSERT_TRUE(from_rank.is_object());
+  EXPECT_EQ(from_rank["source"]["command"], "rank");
+  ASSERT_EQ(from_rank["grasps"].size(), doc["grasps"].size());  // the contact set is skipped
+  const json rdoc = json::parse(Slurp(ranked));
+  for (const json& g : from_rank["grasps"]) {
+    // Which plan grasp this ranked record is: its id "g<i>".
+    const std::string id = rdoc["candidates"][g["index"].get<std::size_t>()]["id"].get<std::string>();
+    const json& p = from_plan["grasps"][std::stoul(id.substr(1))];
+    EXPECT_EQ(g["success"], p["success"]) << id;
+    ASSERT_EQ(g["tests"].size(), p["tests"].size());
+    for (std::size_t t = 0; t < g["tests"].size(); ++t) {
+      EXPECT_EQ(g["tests"][t]["success"], p["tests"][t]["success"]) << id << " test " << t;
+      EXPECT_NEAR(g["tests"][t]["displacement_m"].get<double>(), p["tests"][t]["displacement_m"].get<double>(), 1e-9);
+    }
+  }
+  // The contact set by index: refused.
+  int contacts_at = -1;
+  for (std::size_t i = 0; i < rdoc["candidates"].size(); ++i) {
+    if (rdoc["candidates"][i]["kind"] == "contacts") contacts_at = static_cast<int>(i);
+  }
+  ASSERT_GE(contacts_at, 0);
+  const auto refused = RunCli("simulate '" + ranked + "' --grasp " + std::to_string(contacts_at) + kShort);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("simulation needs a hand configuration"), std::string::npos) << refused.err;
+  // Records of two objects in one run: refused, naming the record.
+  json mixed = rdoc;
+  for (const json& c : rdoc["candidates"]) {
+    if (c["kind"] == "hand") {
+      json other = c;
+      other["object"] = "box:0.06x0.07x0.06";
+      mixed["candidates"].push_back(other);
+      break;
+    }
+  }
+  const auto two = RunCli("simulate '" + Write("mixed_rank.json", mixed.dump()) + "' --grasp all" + kShort);
+  EXPECT_EQ(two.exit_code, 2);
+  EXPECT_NE(two.err.find("another hand, object or scene"), std::string::npos) << two.err;
 }
 
 TEST(SimulateCli, AContactsOnlyGraspFileNeedsAHandConfiguration) {
