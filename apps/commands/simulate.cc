@@ -31,15 +31,6 @@ struct SimulateArgs {
   OutputFormat format = OutputFormat::kJson;
 };
 
-nlohmann::json ParseDocument(const std::string& path) {
-  const std::string text = ReadFileOrStdin(path);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
-  }
-}
-
 }  // namespace
 
 void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
@@ -48,7 +39,8 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
                   "object along 6 directions (docs/simulation.md)");
   auto a = std::make_shared<SimulateArgs>();
   simulation::SimulationOptions& o = a->options;
-  cmd->add_option("result", a->result, "A `graspq plan` output or a `graspq rank` ranked list with hand configurations (JSON; - for stdin)")->required();
+  cmd->add_option("result", a->result, "A `graspq plan` output, a `graspq rank` ranked list with hand configurations (JSON; - for stdin) or a "
+                  "dataset job file (DIR/jobs/KEY.h5)")->required();
   cmd->add_option("--grasp", a->grasp, "Grasp index (0-based, in the document's order) or all")->capture_default_str();
   cmd->add_option("--out", a->out, "Also write the JSON report to this file (atomically)");
   cmd->add_option("--friction", a->friction, "Contact friction mu (default: the plan's conventions.friction)")
@@ -97,7 +89,7 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
   cmd->callback([selected, a]() {
     *selected = [a](const CommandContext& ctx) -> int {
       const auto t0 = std::chrono::steady_clock::now();
-      const SimulationProblem problem = ReadSimulationProblem(ParseDocument(a->result), a->result, a->grasp);
+      const SimulationProblem problem = ReadSimulationInput(a->result, a->grasp);
       simulation::SimulationOptions options = a->options;
       options.friction = a->friction.value_or(problem.friction);
       options.condim = a->condim.value_or(problem.contact_model == "soft_finger" ? 4 : 3);

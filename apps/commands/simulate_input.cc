@@ -9,7 +9,9 @@
 #include "commands/hand_options.h"
 #include "commands/object_options.h"
 #include "graspq/common/error.h"
+#include "graspq/dataset/job_file.h"
 #include "graspq/kinematics/urdf_loader.h"
+#include "io/output.h"
 #include "io/result_scene.h"
 
 namespace graspq::app {
@@ -79,9 +81,6 @@ bool IsRankOutput(const json& doc) {
 }
 
 void RefuseOtherDocuments(const json& doc, const std::string& source) {
-  const bool h5 = source.size() > 3 && source.compare(source.size() - 3, 3, ".h5") == 0;
-  GRASPQ_THROW_UNLESS(!h5, source, ": dataset shards (.h5) are not supported by `graspq simulate` yet; simulate a "
-                      "`graspq plan` output (it holds the hand configurations)");
   GRASPQ_THROW_UNLESS(doc.is_object(), source, ": expected a JSON object (a `graspq plan` output)");
   const bool grasp_file = doc.contains("contacts") && !doc.contains("grasps");
   GRASPQ_THROW_UNLESS(!grasp_file, source,
@@ -223,7 +222,80 @@ SimulationProblem ReadRankProblem(const json& doc, const std::string& source, co
   return p;
 }
 
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A dataset job file as the `graspq plan` document it was planned from: run/options holds the plan's
+// problem and conventions; the grasps come from grasps/transforms, joint_values and qualities.
+json JobFileAsPlanDocument(const dataset::JobRecord& r, const std::string& source) {
+  GRASPQ_THROW_UNLESS(r.status == dataset::JobStatus::kDone, source, ": the job failed (", r.error,
+                      "): nothing to simulate");
+  json options;
+  try {
+    options = json::parse(r.options_json);
+  } catch (const json::parse_error& e) {
+    throw InputError(source + ": /run options: not valid JSON (" + e.what() + ")");
+  }
+  GRASPQ_THROW_UNLESS(options.is_object() && options.contains("problem"), source,
+                      ": /run options: no \"problem\" (a job file of an older graspq?)");
+  json doc = {{"command", "plan"}, {"problem", options["problem"]}, {"conventions", options.value("conventions", json())},
+              {"grasps", json::array()}};
+  // The manifest's relative paths are relative to the manifest: DIR/dataset.json (beside DIR/jobs/) names it.
+  const fs::path index = fs::path(source).parent_path().parent_path() / "dataset.json";
+  if (IsFile(index.string())) {
+    try {
+      const json d = json::parse(ReadFileOrStdin(index.string()));
+      if (d.is_object() && d.contains("manifest_file") && d["manifest_file"].is_string()) {
+        doc["problem"]["working_directory"] = fs::path(d["manifest_file"].get<std::string>()).parent_path().string();
+      }
+    } catch (const json::parse_error&) {
+      // An unreadable index leaves the plan's own working directory (the paths may still resolve).
+    }
+  }
+  const std::size_t n = r.grasps();
+  GRASPQ_THROW_UNLESS(n > 0, source, ": the job planned no grasp (see its /run summary): nothing to simulate");
+  const std::size_t nq = r.joint_names.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Matrix4d T;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) T(a, b) = r.transforms.values[16 * i + static_cast<std::size_t>(4 * a + b)];
+    }
+    const Eigen::Quaterniond rot(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
+    json q = json::array();
+    for (std::size_t k = 0; k < nq; ++k) q.push_back(r.joint_values.values[nq * i + k]);
+    json measures = json::object();
+    for (const dataset::QualityColumn& c : r.qualities) measures[c.name] = {{"value", c.value[i]}};
+    doc["grasps"].push_back({{"rank", i},
+                             {"wrist_pose",
+                              {{"position", {T(0, 3), T(1, 3), T(2, 3)}},
+                               {"quaternion_wxyz", {rot.w(), rot.x(), rot.y(), rot.z()}}}},
+                             {"q", q},
+                             {"measures", measures}});
+  }
+  return doc;
+}
+
 }  // namespace
+
+SimulationProblem ReadSimulationInput(const std::string& path, const std::string& grasp) {
+  if (EndsWith(path, ".h5")) {
+    const dataset::JobRecord record = dataset::ReadJobFile(path);  // throws naming the file if it is not one
+    SimulationProblem p = ReadSimulationProblem(JobFileAsPlanDocument(record, path), path, grasp);
+    p.source["command"] = "dataset";
+    p.source["job_key"] = record.key;
+    p.source["manifest_id"] = record.manifest_id;
+    return p;
+  }
+  const std::string text = ReadFileOrStdin(path);
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+  return ReadSimulationProblem(doc, path, grasp);
+}
 
 SimulationProblem ReadSimulationProblem(const json& doc, const std::string& source, const std::string& grasp) {
   if (IsRankOutput(doc)) return ReadRankProblem(doc, source, grasp);

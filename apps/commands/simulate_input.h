@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// What `graspq simulate` reads: a `graspq plan` output or a `graspq rank` ranked list (its hand-configuration
+/// What `graspq simulate` reads: a `graspq plan` output, a dataset job file or a `graspq rank` ranked list (its hand-configuration
 /// records: hand, sidecar, object with scale and repair mode, X_WO, obstacles, friction, wrist_pose, q; the
 /// selected records must share hand, object and scene), turned back into the hand, the object, the
 /// scene's obstacles and each grasp's hand configuration. The hand and object are reloaded as the plan
@@ -46,10 +46,16 @@ struct SimulationProblem {
 
 /// Reads `doc` (from file `source`). `grasp` is "all" or a 0-based index.
 /// \throws InputError with exit-2 messages: a grasp document (contacts only: "simulation needs a hand
-///         configuration"; also a contact-set record of a rank output), a dataset shard (not supported:
-///         named), rank records of different hands, objects or scenes, a malformed field,
+///         configuration"; also a contact-set record of a rank output), rank records of different
+///         hands, objects or scenes, a malformed field,
 ///         missing files, an object that reloads differently from the plan's (triangle count).
 SimulationProblem ReadSimulationProblem(const nlohmann::json& doc, const std::string& source,
                                         const std::string& grasp);
+
+/// Reads the file `path` ("-": stdin): a JSON document (ReadSimulationProblem), or a dataset job file
+/// (`.h5`, docs/formats/dataset.md: its run options hold the plan's problem and conventions, its grasps
+/// arrays the hand configurations; `grasp` indexes them, best first). Throws InputError naming the file
+/// (not valid JSON, not a job file, a failed job, and everything ReadSimulationProblem refuses).
+SimulationProblem ReadSimulationInput(const std::string& path, const std::string& grasp);
 
 }  // namespace graspq::app

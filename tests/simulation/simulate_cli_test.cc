@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_runner.h"
+#include "graspq/dataset/job_file.h"
 #include "scratch_dir.h"
 
 namespace {
@@ -219,6 +221,57 @@ TEST(SimulateCli, RankOutputOfAPlanSimulatesLikeThePlan) {
   const auto two = RunCli("simulate '" + Write("mixed_rank.json", mixed.dump()) + "' --grasp all" + kShort);
   EXPECT_EQ(two.exit_code, 2);
   EXPECT_NE(two.err.find("another hand, object or scene"), std::string::npos) << two.err;
+}
+
+// A dataset job file (DIR/jobs/KEY.h5) simulates like the `graspq plan` run with the job's seed and the
+// manifest's options (the same grasps: datasets are deterministic under a sample budget), and its
+// manifest-relative paths are found through DIR/dataset.json.
+TEST(SimulateCli, ADatasetJobFileSimulatesLikeThePlanWithItsSeed) {
+  const std::string dir = ScratchDir() + "sim_dataset/";
+  const json manifest = {{"graspq_dataset", 1},
+                         {"seed", 7},
+                         {"objects", {{{"path", std::string(GRASPQ_DATA_DIR) + "/objects/cylinder_r30mm_h100mm.obj"},
+                                       {"name", "cylinder"}}}},
+                         {"hands", {{{"urdf", "../../" + std::string("parallel_jaw.urdf")}}}},
+                         {"planner", {{"grasps", 2}, {"samples", 128}, {"approach", false}}}};
+  // The hand by a manifest-relative path: copy the bundled URDF and sidecar two levels below.
+  std::filesystem::create_directories(dir + "m/a/b");
+  for (const char* f : {"parallel_jaw.urdf", "parallel_jaw.actuation.yaml"}) {
+    std::filesystem::copy_file(std::string(GRASPQ_DATA_DIR) + "/hands/parallel_jaw/" + f, dir + "m/" + f,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  const std::string mfile = dir + "m/a/b/manifest.json";
+  std::ofstream(mfile) << manifest.dump();
+  const auto run = RunCli("dataset plan '" + mfile + "' --out '" + dir + "ds' --threads 1");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string job = dir + "ds/jobs/cylinder__parallel_jaw.h5";
+  const graspq::dataset::JobRecord record = graspq::dataset::ReadJobFile(job);
+  ASSERT_GT(record.grasps(), 0u);
+  const json from_job = Simulate("'" + job + "' --grasp all" + kShort);
+  ASSERT_TRUE(from_job.is_object());
+  EXPECT_EQ(from_job["source"]["command"], "dataset");
+  EXPECT_EQ(from_job["source"]["job_key"], "cylinder__parallel_jaw");
+  ASSERT_EQ(from_job["grasps"].size(), record.grasps());
+  const auto plan = RunCli("plan --hand '" + dir + "m/parallel_jaw.urdf' --object '" + std::string(GRASPQ_DATA_DIR) +
+                           "/objects/cylinder_r30mm_h100mm.obj' --grasps 2 --samples 128 --no-approach --time 3600 "
+                           "--threads 1 --quiet --seed " + std::to_string(record.seed) + " --out '" + dir + "p.json'");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const json from_plan = Simulate("'" + dir + "p.json' --grasp all" + kShort);
+  ASSERT_EQ(from_plan["grasps"].size(), from_job["grasps"].size());
+  for (std::size_t i = 0; i < from_job["grasps"].size(); ++i) {
+    const json& a = from_job["grasps"][i];
+    const json& b = from_plan["grasps"][i];
+    EXPECT_EQ(a["success"], b["success"]) << i;
+    EXPECT_NEAR(a["planned_measures"]["Q_U"].get<double>(), b["planned_measures"]["Q_U"].get<double>(), 1e-12) << i;
+    for (std::size_t t = 0; t < a["tests"].size(); ++t) {
+      EXPECT_NEAR(a["tests"][t]["displacement_m"].get<double>(), b["tests"][t]["displacement_m"].get<double>(), 1e-9);
+    }
+  }
+  // Not a job file: named.
+  const std::string bogus = Write("bogus.h5", "not hdf5");
+  const auto bad = RunCli("simulate '" + bogus + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bogus.h5"), std::string::npos) << bad.err;
 }
 
 TEST(SimulateCli, AContactsOnlyGraspFileNeedsAHandConfiguration) {
