@@ -10,7 +10,8 @@
 // approach axis until the open hand is free of the object (the planner's retreat); pre-grasps that hit
 // the table are closed too (they are rejected at once, as in a run).
 // Counters: closings/s (wall), fcl_collide and fcl_distance = narrow-phase FCL calls per closing, steps per
-// closing; BM_ClosingSpeedup times both methods in each iteration: fixed/s, ca/s and speedup = their ratio.
+// closing; BM_ClosingSpeedup times both methods in each iteration: fixed/s, ca/s and speedup = their ratio;
+// BM_AdaptiveClosingCost times ClosingOptions::adaptive block_link and quasi_static the same way (cost ratio).
 #include <chrono>
 #include <map>
 #include <memory>
@@ -81,19 +82,19 @@ const Problem& GetProblem(int hand, int object) {
 }
 
 struct Totals {
-  long long closings = 0, collide = 0, distance = 0, steps = 0, contacts = 0;
+  long long closings = 0, collide = 0, distance = 0, steps = 0, contacts = 0, sliding_steps = 0, fallbacks = 0;
   void Add(const planner::ClosingResult& r) {
     ++closings;
     collide += r.stats.fcl.collide;
     distance += r.stats.fcl.distance;
     steps += r.stats.steps;
     contacts += static_cast<long long>(r.contacts.size());
+    sliding_steps += r.stats.sliding_steps;
+    fallbacks += r.stats.sliding_fallbacks;
   }
 };
 
-Totals CloseAll(const Problem& p, planner::ClosingMethod method) {
-  planner::ClosingOptions o;
-  o.method = method;
+Totals CloseAll(const Problem& p, const planner::ClosingOptions& o) {
   Totals t;
   for (std::size_t i = 0; i < p.X_WH.size(); ++i) {
     const planner::ClosingResult r = planner::CloseHand(*p.hand, *p.object, p.ctx->collision(), p.X_WH[i], p.q[i], o);
@@ -101,6 +102,12 @@ Totals CloseAll(const Problem& p, planner::ClosingMethod method) {
     t.Add(r);
   }
   return t;
+}
+
+Totals CloseAll(const Problem& p, planner::ClosingMethod method) {
+  planner::ClosingOptions o;
+  o.method = method;
+  return CloseAll(p, o);
 }
 
 void SetCounters(benchmark::State& state, const Totals& t, const std::string& prefix) {
@@ -152,6 +159,39 @@ void BM_ClosingSpeedup(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosingSpeedup)
     ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"hand", "object"})
+    ->Unit(benchmark::kMillisecond);
+
+// Args {hand, object}: the adaptive closing models on the same pre-grasps, each iteration both;
+// cost = quasi_static time / block_link time (docs/planner.md, "Quasi-static adaptive closing"), with the
+// steps, contacts, sliding steps and fallbacks per closing of each.
+void BM_AdaptiveClosingCost(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  planner::ClosingOptions block, qs;
+  qs.adaptive = planner::AdaptiveClosing::kQuasiStatic;
+  double t_block = 0, t_qs = 0;
+  Totals b, q;
+  for (auto _ : state) {
+    auto t0 = Clock::now();
+    b = CloseAll(p, block);
+    auto t1 = Clock::now();
+    q = CloseAll(p, qs);
+    auto t2 = Clock::now();
+    t_block += std::chrono::duration<double>(t1 - t0).count();
+    t_qs += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double n = static_cast<double>(p.X_WH.size());
+  state.counters["cost"] = t_qs / t_block;
+  state.counters["block_steps"] = static_cast<double>(b.steps) / n;
+  state.counters["qs_steps"] = static_cast<double>(q.steps) / n;
+  state.counters["block_contacts"] = static_cast<double>(b.contacts) / n;
+  state.counters["qs_contacts"] = static_cast<double>(q.contacts) / n;
+  state.counters["qs_sliding_steps"] = static_cast<double>(q.sliding_steps) / n;
+  state.counters["qs_fallbacks"] = static_cast<double>(q.fallbacks) / n;
+}
+BENCHMARK(BM_AdaptiveClosingCost)
+    ->ArgsProduct({{0, 2}, {0, 1}})
     ->ArgNames({"hand", "object"})
     ->Unit(benchmark::kMillisecond);
 
