@@ -27,6 +27,8 @@ struct SimulateArgs {
   std::optional<double> friction;
   std::optional<int> condim;
   bool no_close = false;
+  std::string start = "open";  ///< open | preshape
+  bool passive_posture = false;
   simulation::SimulationOptions options;
   OutputFormat format = OutputFormat::kJson;
 };
@@ -63,6 +65,12 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--max-rotation", o.max_rotation, "Success: rotation below this [rad]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--start", a->start,
+                  "Start posture: open (the hand's open posture at the wrist pose) or preshape (the planner's "
+                  "pre-shape, q_preshape, which its closing started from)")
+      ->check(CLI::IsMember({"open", "preshape"}));
+  cmd->add_flag("--passive-posture", a->passive_posture,
+                "Posture actuators (closing_sign 0: a spread, a scissor) passive instead of holding the start posture");
   cmd->add_option("--close-time", o.close_time, "Closing time, gravity off [s]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -91,6 +99,7 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
       const auto t0 = std::chrono::steady_clock::now();
       const SimulationProblem problem = ReadSimulationInput(a->result, a->grasp);
       simulation::SimulationOptions options = a->options;
+      options.hold_posture = !a->passive_posture;
       options.friction = a->friction.value_or(problem.friction);
       options.condim = a->condim.value_or(problem.contact_model == "soft_finger" ? 4 : 3);
       options.close = !a->no_close;
@@ -101,12 +110,21 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
       for (const PlannedHandConfiguration& g : problem.grasps) {
         simulation::GraspConfiguration config;
         config.X_WH = g.X_WH;
-        config.q_start = problem.hand->open_posture;
+        if (a->start == "preshape") {
+          GRASPQ_THROW_UNLESS(g.q_preshape.size() == problem.hand->nq(), a->result, ": grasp ", g.index,
+                              " has no q_preshape (a dataset job records none): --start preshape needs one");
+          config.q_start = g.q_preshape;
+        } else {
+          config.q_start = problem.hand->open_posture;
+        }
         results.push_back(simulation::SimulateGrasp(*problem.hand, problem.sim_object, problem.obstacles, config,
                                                     options, compiler));
       }
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const nlohmann::json report = SimulationReportJson(problem, options, results, total);
+      nlohmann::json report = SimulationReportJson(problem, options, results, total);
+      if (a->start == "preshape") {
+        report["conventions"]["start_posture"] = "the planner's pre-shape (each grasp's q_preshape) at the wrist pose";
+      }
       const std::string text = report.dump(2) + "\n";
       if (!a->out.empty()) WriteFileAtomically(a->out, text);
       *ctx.out << (a->format == OutputFormat::kTable ? SimulationReportTable(report) : text);

@@ -208,6 +208,7 @@ SimulationProblem ReadRankProblem(const json& doc, const std::string& source, co
     h.rank = c.value("rank", json());
     h.X_WH = Pose(c["wrist_pose"], where(i) + ".wrist_pose");
     h.q = Numbers(c["q"], where(i) + ".q", p.hand->nq());
+    if (c.contains("q_preshape")) h.q_preshape = Numbers(c["q_preshape"], where(i) + ".q_preshape", p.hand->nq());
     h.measures = MeasureValues(c.value("measures", json()));
     p.grasps.push_back(h);
   }
@@ -370,6 +371,7 @@ SimulationProblem ReadSimulationProblem(const json& doc, const std::string& sour
     h.rank = g.value("rank", json());
     h.X_WH = Pose(g["wrist_pose"], w + ".wrist_pose");
     h.q = Numbers(g["q"], w + ".q", p.hand->nq());
+    if (g.contains("q_preshape")) h.q_preshape = Numbers(g["q_preshape"], w + ".q_preshape", p.hand->nq());
     h.measures = MeasureValues(g.value("measures", json()));
     p.grasps.push_back(h);
   }

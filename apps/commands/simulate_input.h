@@ -28,6 +28,8 @@ struct PlannedHandConfiguration {
   nlohmann::json rank;                                      ///< the plan's rank (null if absent)
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< grasps[i].wrist_pose
   Eigen::VectorXd q;                                        ///< grasps[i].q (nq)
+  /// grasps[i].q_preshape (nq): the pre-shape the planner closed from; empty if the document has none.
+  Eigen::VectorXd q_preshape;
   nlohmann::json measures;                                  ///< {name: value} of the plan's measures
 };
 

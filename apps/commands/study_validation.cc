@@ -54,6 +54,7 @@ struct ValidationArgs {
   std::int64_t pgr_budget = 400;
   simulation::SimulationOptions simulation;
   bool no_plots = false;
+  bool passive_posture = false;
   std::string plot_script;
   std::string start = "open";  // open (as `graspq simulate`) or preshape (the planner's pre-shape)
   int test_fail_grasp = -1;    // fault injection: this grasp index's simulation throws
@@ -249,6 +250,7 @@ int RunValidation(const ValidationArgs& a, const CommandContext& ctx) {
           : a.hand;
   GRASPQ_THROW_UNLESS(fs::is_regular_file(hand_path), "--hand: no such file '", hand_path, "'");
   simulation::SimulationOptions sim = a.simulation;
+  sim.hold_posture = !a.passive_posture;
   sim.friction = a.request.friction;
   sim.condim = 3;  // hard-finger contacts, as the measures
   if (!a.tests.empty()) sim.tests = a.tests;
@@ -344,6 +346,8 @@ void AddSimulationOptions(CLI::App& cmd, ValidationArgs* a) {
       ->delimiter(',');
   cmd.add_option("--k", o.force_factor, "Test force = k x the object's weight")
       ->capture_default_str();
+  cmd.add_flag("--passive-posture", a->passive_posture,
+               "Posture actuators (closing_sign 0: a spread, a scissor) passive instead of holding the start posture");
   cmd.add_option("--max-displacement", o.max_displacement, "Success: displacement below this [m]")
       ->capture_default_str();
   cmd.add_option("--max-rotation", o.max_rotation, "Success: rotation below this [rad]")

@@ -64,12 +64,20 @@ json SimulationConventionsJson(const simulation::SimulationOptions& o) {
       {"hand_base", "welded at the grasp's wrist_pose"},
       {"start_posture", o.close ? "the hand's open posture (pre-grasp) at the wrist pose" : "open posture, hand not closed"},
       {"closing",
-       o.close ? "force-controlled motors: every closing actuator at closing_sign x its sidecar effort; posture "
-                 "actuators and undriven joints passive (0)"
+       o.close ? (o.hold_posture
+                      ? "force-controlled motors: every closing actuator at closing_sign x its sidecar effort; posture "
+                        "actuators (closing_sign 0) hold their joints at the start posture (joint springs k = effort / "
+                        "hold_error, no force limit: non-backdrivable, as a Barrett spread); undriven joints passive (0)"
+                      : "force-controlled motors: every closing actuator at closing_sign x its sidecar effort; posture "
+                        "actuators and undriven joints passive (0)")
                : "none: every control 0 (open-hand test)"},
       {"hand_closed", o.close},
       {"joint_damping", "per joint: max actuation torque / closing speed"},
       {"closing_speed", {{"linear_m_s", o.closing_speed_linear}, {"angular_rad_s", o.closing_speed_angular}}},
+      {"posture_actuators", o.hold_posture ? "held" : "passive"},
+      {"hold_error", {{"linear_m", o.hold_error_linear}, {"angular_rad", o.hold_error_angular}}},
+      {"start_self_collisions", "hand link pairs that intersect at the start posture are not collided (the planner "
+                                "ignores self-collisions present in the pre-shape); listed per grasp"},
       {"close_time_s", o.close_time},
       {"settle_time_s", o.settle_time},
       {"gravity_while_closing", false},
@@ -128,6 +136,7 @@ json SimulatedGraspJson(const PlannedHandConfiguration& g, const simulation::Sim
             {"joint_actuation", Named(r.joint_torques)},
             {"joint_positions", Named(r.joint_positions)}}},
           {"warnings", r.warnings},
+          {"start_self_collisions", r.start_self_collisions},
           {"steps", r.steps},
           {"simulated_time_s", r.simulated_seconds},
           {"timings_s", {{"wall", r.wall_seconds}}}};

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include "graspq/common/error.h"
 #include "graspq/kinematics/forward_kinematics.h"
@@ -86,6 +88,44 @@ Eigen::VectorXd ClosingControls(const HandModel& hand, bool close, int nu) {
   return Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
 }
 
+// The hand's self-collision pairs (i < j) whose geoms intersect in the current state of `sim`.
+std::vector<std::pair<int, int>> IntersectingLinkPairs(const HandModel& hand, const MujocoSim& sim) {
+  std::vector<std::pair<int, int>> out;
+  for (const SimContact& c : sim.Contacts()) {
+    if (!(c.distance < 0)) continue;
+    int a = -1, b = -1;
+    for (std::size_t l = 0; l < hand.links.size(); ++l) {
+      if (hand.links[l].name == c.body1) a = static_cast<int>(l);
+      if (hand.links[l].name == c.body2) b = static_cast<int>(l);
+    }
+    if (a < 0 || b < 0 || a == b) continue;
+    const std::pair<int, int> p(std::min(a, b), std::max(a, b));
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Posture actuators (closing_sign 0, with a finite effort) hold their joints at the start posture: a
+// stiff joint spring (k = effort / hold_error) on every joint they drive, including mimic followers (the
+// Barrett spread's worm drive is not backdrivable: no force limit).
+void HoldPostureJoints(const HandModel& hand, const SimulationOptions& o, const Eigen::VectorXd& theta,
+                       MujocoSim* sim) {
+  for (const kinematics::Actuator& a : hand.actuators) {
+    if (a.closing_sign != 0.0 || a.ratios.size() != hand.nq() || !(std::isfinite(a.effort) && a.effort > 0)) continue;
+    for (int k = 0; k < hand.nq(); ++k) {
+      if (a.ratios[k] == 0.0) continue;
+      for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+        const kinematics::Joint& joint = hand.joints[j];
+        if (!joint.movable() || joint.q_index != k) continue;  // the coordinate's joint and its mimics
+        const bool linear = joint.type == kinematics::JointType::kPrismatic;
+        sim->SetJointSpring(sim->JointId(joint.name), a.effort / (linear ? o.hold_error_linear : o.hold_error_angular),
+                            theta[static_cast<Eigen::Index>(j)]);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void SimulationOptions::Validate() const {
@@ -104,6 +144,8 @@ void SimulationOptions::Validate() const {
   positive(hand_density, "hand_density");
   positive(closing_speed_linear, "closing_speed_linear");
   positive(closing_speed_angular, "closing_speed_angular");
+  positive(hold_error_angular, "hold_error_angular");
+  positive(hold_error_linear, "hold_error_linear");
   positive(armature_acceleration_linear, "armature_acceleration_linear");
   positive(armature_acceleration_angular, "armature_acceleration_angular");
   non_negative(close_time, "close_time");
@@ -173,16 +215,37 @@ SimulationResult SimulateGrasp(const HandModel& hand, const SimulationObject& ob
   GRASPQ_THROW_UNLESS(grasp.q_start.size() == hand.nq() && grasp.q_start.allFinite(), "grasp start posture: expected ",
                       hand.nq(), " finite joint values (hand '", hand.name, "'), got ", grasp.q_start.size());
   GRASPQ_THROW_UNLESS(grasp.X_WH.matrix().allFinite(), "grasp wrist pose: not finite");
-  MujocoSim sim(compiler.Compile(GraspSceneMjcf(hand, grasp.X_WH, object, obstacles, mjcf)));
-
-  // 1. The start posture (mimic joints on their masters).
+  // 1. The start posture (mimic joints on their masters). Link pairs that already intersect there are not
+  // collided, as the planner's closing ignores self-collisions present in the pre-shape: otherwise MuJoCo
+  // would push them apart at once (with the Barrett-like spread, by centimetres: the object is thrown).
   const Eigen::VectorXd theta = kinematics::JointPositions(hand, grasp.q_start);
-  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
-    if (hand.joints[j].movable()) sim.SetJointPosition(sim.JointId(hand.joints[j].name), theta[static_cast<Eigen::Index>(j)]);
+  auto start = [&](const HandModel& h) {
+    auto sim = std::make_unique<MujocoSim>(compiler.Compile(GraspSceneMjcf(h, grasp.X_WH, object, obstacles, mjcf)));
+    for (std::size_t j = 0; j < h.joints.size(); ++j) {
+      if (h.joints[j].movable()) sim->SetJointPosition(sim->JointId(h.joints[j].name), theta[static_cast<Eigen::Index>(j)]);
+    }
+    sim->Forward();
+    return sim;
+  };
+  std::unique_ptr<MujocoSim> owned = start(hand);
+  const std::vector<std::pair<int, int>> overlapping = IntersectingLinkPairs(hand, *owned);
+  if (!overlapping.empty()) {
+    HandModel relaxed = hand;
+    auto& pairs = relaxed.self_collision_pairs;
+    pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                               [&](const std::pair<int, int>& p) {
+                                 return std::find(overlapping.begin(), overlapping.end(), p) != overlapping.end();
+                               }),
+                pairs.end());
+    owned = start(relaxed);
   }
-  sim.Forward();
+  MujocoSim& sim = *owned;
   const int body = sim.BodyId(kObjectBody);
   SimulationResult r;
+  for (const auto& [a, b] : overlapping) {
+    r.start_self_collisions.push_back(hand.links[static_cast<std::size_t>(a)].name + "/" +
+                                      hand.links[static_cast<std::size_t>(b)].name);
+  }
   r.object_mass = sim.BodyMass(body);
   r.weight = r.object_mass * options.gravity.norm();
   const Eigen::Vector3d p_start = sim.BodyCenterOfMass(body);
@@ -192,6 +255,7 @@ SimulationResult SimulateGrasp(const HandModel& hand, const SimulationObject& ob
   r.actuator_names = sim.ActuatorNames();
   r.controls = ClosingControls(hand, options.close, sim.nu());
   sim.SetControls(r.controls);
+  if (options.hold_posture) HoldPostureJoints(hand, options, theta, &sim);
   sim.SetGravity(Eigen::Vector3d::Zero());
   sim.Step(StepsFor(options.close_time + options.settle_time, options.timestep));
   r.warnings = sim.Warnings();

@@ -148,6 +148,14 @@ void MujocoSim::SetBodyCollisions(int body, bool enabled) {
   }
 }
 
+void MujocoSim::SetJointSpring(int joint, double stiffness, double reference) {
+  GRASPQ_DEMAND(joint >= 0 && joint < model_->njnt, "SetJointSpring: bad joint ", joint);
+  GRASPQ_DEMAND(model_->jnt_type[joint] == mjJNT_HINGE || model_->jnt_type[joint] == mjJNT_SLIDE,
+                "SetJointSpring: joint ", joint, " is not a hinge or slide");
+  model_->jnt_stiffness[joint] = stiffness;
+  model_->qpos_spring[model_->jnt_qposadr[joint]] = reference;
+}
+
 void MujocoSim::Step(long n) {
   for (long i = 0; i < n; ++i) mj_step(model_.get(), data_.get());
   steps_ += n;

@@ -142,3 +142,54 @@ TEST_F(Fixture, RefusesBadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+// A Barrett-like pre-shape from `graspq plan` (bundled cylinder r 30 mm on a table, seed 1, grasp 2): the
+// spread at 1.40 rad turns fingers 1 and 2 so that their proximal links intersect each other and finger 3
+// (the planner ignores self-collisions present in the pre-shape). Simulated from that pre-shape, the
+// intersecting pairs are not collided (else MuJoCo pushes them apart and throws the object by metres), and
+// the spread, a posture actuator (closing_sign 0), holds its start value instead of swinging under the
+// fingers' reaction torques.
+TEST(BarrettPreShape, OverlappingFingersDoNotThrowTheObjectAndTheSpreadHolds) {
+  const HandModel hand =
+      graspq::kinematics::LoadHand(std::string(GRASPQ_DATA_DIR) + "/hands/barrett_like/barrett_like.urdf");
+  const graspq::objects::ObjectModel cyl = graspq::objects::MakeCylinder(0.03, 0.1);
+  SimulationObject o;
+  o.name = "cylinder";
+  o.vertices_O = cyl.mesh().vertices;
+  o.triangles = cyl.mesh().triangles;
+  o.mass = cyl.mass_properties().mass;
+  o.p_OCm = cyl.mass_properties().p_OCm;
+  o.I_Cm_O = cyl.mass_properties().I_Cm_O;
+  o.X_WO.translation() = Eigen::Vector3d(0, 0, 0.05);
+  SimulationObstacle table;
+  table.name = "table";
+  GraspConfiguration grasp;
+  grasp.X_WH.linear() = Eigen::Quaterniond(0.600232763067, 0.6595864047568674, 0.30046796817818683,
+                                           0.33820911415829213).normalized().toRotationMatrix();
+  grasp.X_WH.translation() = Eigen::Vector3d(-0.08633932009080368, 0.07466998540538834, 0.0943408455088406);
+  grasp.q_start.resize(7);
+  grasp.q_start << 0.8641965380061988, 0.2880655126687329, 0.15809209032243604, 0.05269736344081201,
+      0.8264236450256331, 0.2754745483418777, 1.4020948479000526;
+  SimulationOptions opt;
+  opt.close_time = 0.3;
+  opt.settle_time = 0.1;
+  opt.test_time = 0.05;
+  const MjcfCompiler compiler;
+  const SimulationResult held = SimulateGrasp(hand, o, {table}, grasp, opt, compiler);
+  EXPECT_GE(held.start_self_collisions.size(), 2u);
+  EXPECT_LT(held.settle_displacement, 0.005);
+  double spread = NAN;
+  for (const auto& [name, q] : held.joint_positions) {
+    if (name == "spread_1") spread = q;
+  }
+  EXPECT_NEAR(spread, 1.4020948479000526, 0.05);
+  opt.hold_posture = false;
+  const SimulationResult passive = SimulateGrasp(hand, o, {table}, grasp, opt, compiler);
+  for (const auto& [name, q] : passive.joint_positions) {
+    if (name == "spread_1") EXPECT_GT(std::abs(q - 1.4020948479000526), 0.1) << "a passive spread swings";
+  }
+}
+
+}  // namespace

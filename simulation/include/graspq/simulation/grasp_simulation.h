@@ -54,6 +54,12 @@ struct SimulationOptions {
   Eigen::Vector2d solref = Eigen::Vector2d(0.004, 1.0);
   Eigen::Vector3d solimp = Eigen::Vector3d(0.95, 0.99, 0.001);
   bool close = true;             ///< false: the hand stays open (no actuation: the open-hand test)
+  /// Posture actuators (closing_sign 0, e.g. a Barrett spread, a scissor) hold their start value, as the
+  /// non-backdrivable spread of a Barrett hand does: a position servo on their motor, kp = effort /
+  /// hold_error, kd = effort / closing speed, |u| ≤ effort. false: they are passive (0).
+  bool hold_posture = true;
+  double hold_error_angular = 0.01;  ///< [rad] deviation at which a holding servo reaches its effort; > 0
+  double hold_error_linear = 0.001;  ///< [m] the same for prismatic joints; > 0
   double close_time = 0.4;       ///< [s] closing with gravity off; ≥ 0
   double settle_time = 0.2;      ///< [s] more, actuators on, gravity off; ≥ 0
   double test_time = 0.5;        ///< [s] of each test; > 0
@@ -103,6 +109,9 @@ struct SimulationResult {
   std::vector<std::pair<std::string, double>> joint_torques;    ///< settled qfrc_actuator per joint
   std::vector<std::pair<std::string, double>> joint_positions;  ///< settled qpos per joint
   std::vector<std::string> warnings;  ///< MuJoCo warnings raised while closing
+  /// Link pairs ("a/b") that intersect at the start posture and were therefore not collided (as the
+  /// planner ignores self-collisions present in the pre-shape).
+  std::vector<std::string> start_self_collisions;
   long steps = 0;                     ///< mj_step calls in all (closing + every test)
   double simulated_seconds = 0.0;     ///< steps × timestep
   double wall_seconds = 0.0;          ///< wall-clock time of compilation and stepping (not deterministic)

@@ -94,6 +94,8 @@ class MujocoSim {
   void SetExternalForce(int body, const Eigen::Vector3d& f_W);
   /// Enables or disables the collisions of every geom of `body` (contype/conaffinity).
   void SetBodyCollisions(int body, bool enabled);
+  /// A passive spring on a hinge or slide joint (jnt_stiffness, qpos_spring): torque −k·(q − reference).
+  void SetJointSpring(int joint, double stiffness, double reference);
   /// `n` mj_step calls.
   void Step(long n);
   /// Pose of a body frame in world (xpos, xmat), and its centre of mass in world (xipos).
