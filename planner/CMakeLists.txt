@@ -6,6 +6,7 @@ graspq_add_library(planner
     src/clearance.cc
     src/closing.cc
     src/least_distance.cc
+    src/quasi_static_step.cc
     src/link_motion_bound.cc
     src/conservative_advancement.cc
     src/collision.cc
