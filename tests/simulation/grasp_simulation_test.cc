@@ -188,7 +188,9 @@ TEST(BarrettPreShape, OverlappingFingersDoNotThrowTheObjectAndTheSpreadHolds) {
   opt.hold_posture = false;
   const SimulationResult passive = SimulateGrasp(hand, o, {table}, grasp, opt, compiler);
   for (const auto& [name, q] : passive.joint_positions) {
-    if (name == "spread_1") EXPECT_GT(std::abs(q - 1.4020948479000526), 0.1) << "a passive spread swings";
+    if (name == "spread_1") {
+      EXPECT_GT(std::abs(q - 1.4020948479000526), 0.1) << "a passive spread swings";
+    }
   }
 }
 
