@@ -348,6 +348,9 @@ void AddSimulationOptions(CLI::App& cmd, ValidationArgs* a) {
       ->capture_default_str();
   cmd.add_flag("--passive-posture", a->passive_posture,
                "Posture actuators (closing_sign 0: a spread, a scissor) passive instead of holding the start posture");
+  cmd.add_flag("--obstacles-in-tests", o.obstacles_in_tests,
+               "Keep the table/obstacles colliding during the tests (default: only while closing), as `graspq "
+               "simulate --obstacles-in-tests`: tells grasps that pin the object on the table from grasps that hold it");
   cmd.add_option("--max-displacement", o.max_displacement, "Success: displacement below this [m]")
       ->capture_default_str();
   cmd.add_option("--max-rotation", o.max_rotation, "Success: rotation below this [rad]")

@@ -233,9 +233,11 @@ TEST(StudyValidationCli, DeterministicGivenTheSeed) {
 TEST(StudyValidationCli, AFailedGraspIsARowAndTheRunGoesOn) {
   const std::string dir = Dir("validation_fail");
   const CliResult r =
-      RunCli("study validation --out '" + dir + "'" + kRun + " --test-fail-grasp 1");
+      RunCli("study validation --out '" + dir + "'" + kRun + " --test-fail-grasp 1 --obstacles-in-tests --passive-posture");
   ASSERT_EQ(r.exit_code, 3) << r.err;
   const json doc = json::parse(r.out);
+  EXPECT_EQ(doc["simulation"]["obstacles_in_tests"], true);  // the protocol options are recorded
+  EXPECT_EQ(doc["simulation"]["posture_actuators"], "passive");
   const auto rows = ReadCsv(dir + "/grasps.csv");
   int failed = 0;
   for (const auto& row : rows) {
