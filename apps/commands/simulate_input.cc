@@ -125,6 +125,27 @@ json MeasureValues(const json& measures) {
   return out;
 }
 
+// One hand configuration (a plan grasp or a rank record): rank, wrist_pose, q, q_preshape, measures.
+PlannedHandConfiguration ReadHandConfiguration(const json& g, int index, const std::string& where, int nq) {
+  PlannedHandConfiguration h;
+  h.index = index;
+  h.rank = g.value("rank", json());
+  h.X_WH = Pose(g["wrist_pose"], where + ".wrist_pose");
+  h.q = Numbers(g["q"], where + ".q", nq);
+  if (g.contains("q_preshape")) h.q_preshape = Numbers(g["q_preshape"], where + ".q_preshape", nq);
+  h.measures = MeasureValues(g.value("measures", json()));
+  return h;
+}
+
+// The report's "source": the file, the command that wrote it, the hand and the object as reloaded.
+json SourceJson(const SimulationProblem& p, const std::string& source, const std::string& command,
+                const std::string& urdf_path, const std::string& spec, double scale, const std::string& repair) {
+  return {{"file", source},
+          {"command", command},
+          {"hand", {{"name", p.hand->name}, {"urdf", urdf_path}, {"sidecar", p.hand->sidecar_path}}},
+          {"object", {{"argument", spec}, {"scale", scale}, {"repair", repair}, {"triangles", p.object->triangle_count()}}}};
+}
+
 void FillSimulationObject(const std::string& spec, const Eigen::Isometry3d& X_WO, SimulationProblem* p) {
   simulation::SimulationObject& so = p->sim_object;
   so.name = spec;
@@ -202,24 +223,9 @@ SimulationProblem ReadRankProblem(const json& doc, const std::string& source, co
   if (first.contains("obstacles")) p.obstacles = Obstacles(first["obstacles"], w0 + ".obstacles");
   if (first.contains("friction")) p.friction = Number(first["friction"], w0 + ".friction");
   for (int i : chosen) {
-    const json& c = cands[static_cast<std::size_t>(i)];
-    PlannedHandConfiguration h;
-    h.index = i;
-    h.rank = c.value("rank", json());
-    h.X_WH = Pose(c["wrist_pose"], where(i) + ".wrist_pose");
-    h.q = Numbers(c["q"], where(i) + ".q", p.hand->nq());
-    if (c.contains("q_preshape")) h.q_preshape = Numbers(c["q_preshape"], where(i) + ".q_preshape", p.hand->nq());
-    h.measures = MeasureValues(c.value("measures", json()));
-    p.grasps.push_back(h);
+    p.grasps.push_back(ReadHandConfiguration(cands[static_cast<std::size_t>(i)], i, where(i), p.hand->nq()));
   }
-  p.source = {{"file", source},
-              {"command", "rank"},
-              {"hand", {{"name", p.hand->name}, {"urdf", urdf_path}, {"sidecar", p.hand->sidecar_path}}},
-              {"object",
-               {{"argument", spec},
-                {"scale", scale},
-                {"repair", load.repair},
-                {"triangles", p.object->triangle_count()}}}};
+  p.source = SourceJson(p, source, "rank", urdf_path, spec, scale, load.repair);
   return p;
 }
 
@@ -366,23 +372,9 @@ SimulationProblem ReadSimulationProblem(const json& doc, const std::string& sour
     const std::string w = source + ": grasps[" + std::to_string(i) + "]";
     GRASPQ_THROW_UNLESS(g.is_object() && g.contains("wrist_pose") && g.contains("q"), w,
                         ": simulation needs a hand configuration (\"wrist_pose\" and \"q\")");
-    PlannedHandConfiguration h;
-    h.index = i;
-    h.rank = g.value("rank", json());
-    h.X_WH = Pose(g["wrist_pose"], w + ".wrist_pose");
-    h.q = Numbers(g["q"], w + ".q", p.hand->nq());
-    if (g.contains("q_preshape")) h.q_preshape = Numbers(g["q_preshape"], w + ".q_preshape", p.hand->nq());
-    h.measures = MeasureValues(g.value("measures", json()));
-    p.grasps.push_back(h);
+    p.grasps.push_back(ReadHandConfiguration(g, i, w, p.hand->nq()));
   }
-  p.source = {{"file", source},
-              {"command", "plan"},
-              {"hand", {{"name", p.hand->name}, {"urdf", urdf_path}, {"sidecar", p.hand->sidecar_path}}},
-              {"object",
-               {{"argument", spec},
-                {"scale", scale},
-                {"repair", load.repair},
-                {"triangles", p.object->triangle_count()}}}};
+  p.source = SourceJson(p, source, "plan", urdf_path, spec, scale, load.repair);
   return p;
 }
 

@@ -88,16 +88,11 @@ TEST(QuasiStaticClosing, OptionsNamesAndBadValues) {
 }
 
 TEST(QuasiStaticClosing, WrapsTheCentredSphereWithEveryFingerInEquilibrium) {
-  const kinematics::HandModel hand = BundledHand("adaptive_gripper_3f");
-  const objects::ObjectModel sphere = objects::MakeSphere(0.04);
-  const PlanningScene scene = ObjectOnTable(sphere, 0.0);
-  const CollisionScene collision(hand, sphere, scene.X_WO, scene.obstacles);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  X.translation() = Eigen::Vector3d(0, 0, 0.16);
+  const testing::GripperOverSphere f;
+  const auto& [hand, sphere, scene, collision] = f;
   ClosingOptions o;
   o.adaptive = AdaptiveClosing::kQuasiStatic;
-  const ClosingResult r = CloseHand(hand, sphere, collision, X, hand.open_posture, o);
+  const ClosingResult r = CloseHand(hand, sphere, collision, f.TopDown(), hand.open_posture, o);
   EXPECT_EQ(r.status, ClosingStatus::kClosed);
   EXPECT_GT(r.stats.sliding_steps, 0);
   std::set<int> fingers;
@@ -119,17 +114,13 @@ TEST(QuasiStaticClosing, WrapsTheCentredSphereWithEveryFingerInEquilibrium) {
 // equilibrium and the tendon-driven wrench space is degenerate (Q_U = 0); after the quasi-static closing
 // Q_U is positive and close to Q_F (measured: 12.52 N vs 12.52 N; block_link: Q_U 0, Q_F 14.08 N).
 TEST(QuasiStaticClosing, MakesTheStaticsWrenchSpaceOfTheSphereGraspForceClosure) {
-  const kinematics::HandModel hand = BundledHand("adaptive_gripper_3f");
-  const objects::ObjectModel sphere = objects::MakeSphere(0.04);
-  const PlanningScene scene = ObjectOnTable(sphere, 0.0);
-  const CollisionScene collision(hand, sphere, scene.X_WO, scene.obstacles);
+  const testing::GripperOverSphere f;
+  const auto& [hand, sphere, scene, collision] = f;
   PlannerOptions po;
   po.scoring.force_limits = quality::ForceLimitModel::kStatics;
   const PlanningContext ctx(hand, sphere, scene, po);
   for (double dy : {0.0, 0.005}) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    X.translation() = Eigen::Vector3d(0, dy, 0.16);
+    const Eigen::Isometry3d X = f.TopDown(dy);
     std::map<AdaptiveClosing, quality::EpsilonResult> qu;
     for (AdaptiveClosing mode : {AdaptiveClosing::kBlockLink, AdaptiveClosing::kQuasiStatic}) {
       ClosingOptions o = ClosingOptionsFor(po);

@@ -97,14 +97,9 @@ TEST(CloseHand, RejectsAPreShapeThatPenetratesTheObjectOrTheTable) {
 }
 
 TEST(CloseHand, AdaptiveThreeFingerGripperWrapsASphereWithoutPenetrating) {
-  const kinematics::HandModel hand = BundledHand("adaptive_gripper_3f");
-  const objects::ObjectModel sphere = objects::MakeSphere(0.04);
-  const PlanningScene scene = ObjectOnTable(sphere, 0.0);
-  const CollisionScene collision(hand, sphere, scene.X_WO, scene.obstacles);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  X.translation() = Eigen::Vector3d(0, 0, 0.16);
-  const ClosingResult r = CloseHand(hand, sphere, collision, X, hand.open_posture);
+  const testing::GripperOverSphere f;
+  const auto& [hand, sphere, scene, collision] = f;
+  const ClosingResult r = CloseHand(hand, sphere, collision, f.TopDown(), hand.open_posture);
   EXPECT_EQ(r.status, ClosingStatus::kClosed);
   std::set<int> fingers;
   for (const auto& c : r.contacts) fingers.insert(c.finger);

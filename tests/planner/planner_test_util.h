@@ -7,7 +7,9 @@
 #include "graspq/kinematics/forward_kinematics.h"
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/objects/object_model.h"
+#include "graspq/objects/primitives.h"
 #include "graspq/planner/collision.h"
+#include "graspq/planner/planner.h"
 
 namespace graspq::planner::testing {
 
@@ -37,5 +39,20 @@ inline Penetration MeasurePenetration(const kinematics::HandModel& hand, const o
   }
   return p;
 }
+
+/// The bundled adaptive 3-finger gripper pointing down at an 8 cm sphere on a table (z = 0), palm 16 cm up.
+struct GripperOverSphere {
+  kinematics::HandModel hand = BundledHand("adaptive_gripper_3f");
+  objects::ObjectModel sphere = objects::MakeSphere(0.04);
+  PlanningScene scene = ObjectOnTable(sphere, 0.0);
+  CollisionScene collision{hand, sphere, scene.X_WO, scene.obstacles};
+  /// The wrist pose, offset by dy along world y.
+  Eigen::Isometry3d TopDown(double dy = 0.0) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    X.translation() = Eigen::Vector3d(0, dy, 0.16);
+    return X;
+  }
+};
 
 }  // namespace graspq::planner::testing

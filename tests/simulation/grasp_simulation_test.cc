@@ -26,17 +26,23 @@ Eigen::Isometry3d TopDown() {
   return X;
 }
 
-SimulationObject Box() {
-  const graspq::objects::ObjectModel box = graspq::objects::MakeBox(Eigen::Vector3d(0.06, 0.07, 0.05));
+// graspq's object as MuJoCo gets it: its surface and mass properties, at X_WO.
+SimulationObject FromModel(const graspq::objects::ObjectModel& model, const std::string& name,
+                           const Eigen::Vector3d& p_WO) {
   SimulationObject o;
-  o.name = "box 6x7x5 cm";
-  o.vertices_O = box.mesh().vertices;
-  o.triangles = box.mesh().triangles;
-  o.mass = box.mass_properties().mass;
-  o.p_OCm = box.mass_properties().p_OCm;
-  o.I_Cm_O = box.mass_properties().I_Cm_O;
-  o.X_WO.translation() = TopDown() * Eigen::Vector3d(0, 0, 0.03);
+  o.name = name;
+  o.vertices_O = model.mesh().vertices;
+  o.triangles = model.mesh().triangles;
+  o.mass = model.mass_properties().mass;
+  o.p_OCm = model.mass_properties().p_OCm;
+  o.I_Cm_O = model.mass_properties().I_Cm_O;
+  o.X_WO.translation() = p_WO;
   return o;
+}
+
+SimulationObject Box() {
+  return FromModel(graspq::objects::MakeBox(Eigen::Vector3d(0.06, 0.07, 0.05)), "box 6x7x5 cm",
+                   TopDown() * Eigen::Vector3d(0, 0, 0.03));
 }
 
 struct Fixture : ::testing::Test {
@@ -154,15 +160,8 @@ namespace {
 TEST(BarrettPreShape, OverlappingFingersDoNotThrowTheObjectAndTheSpreadHolds) {
   const HandModel hand =
       graspq::kinematics::LoadHand(std::string(GRASPQ_DATA_DIR) + "/hands/barrett_like/barrett_like.urdf");
-  const graspq::objects::ObjectModel cyl = graspq::objects::MakeCylinder(0.03, 0.1);
-  SimulationObject o;
-  o.name = "cylinder";
-  o.vertices_O = cyl.mesh().vertices;
-  o.triangles = cyl.mesh().triangles;
-  o.mass = cyl.mass_properties().mass;
-  o.p_OCm = cyl.mass_properties().p_OCm;
-  o.I_Cm_O = cyl.mass_properties().I_Cm_O;
-  o.X_WO.translation() = Eigen::Vector3d(0, 0, 0.05);
+  const SimulationObject o =
+      FromModel(graspq::objects::MakeCylinder(0.03, 0.1), "cylinder", Eigen::Vector3d(0, 0, 0.05));
   SimulationObstacle table;
   table.name = "table";
   GraspConfiguration grasp;
