@@ -82,7 +82,8 @@ AdaptiveClosing ParseAdaptiveClosing(const std::string& name) {
   for (AdaptiveClosing m : {AdaptiveClosing::kBlockLink, AdaptiveClosing::kQuasiStatic}) {
     if (name == AdaptiveClosingName(m)) return m;
   }
-  throw InputError(graspq::internal::Concat("adaptive closing: expected \"block_link\" or \"quasi_static\", got \"", name, "\""));
+  throw InputError(graspq::internal::Concat("adaptive closing: expected \"block_link\" or \"quasi_static\", got \"",
+                                            name, "\""));
 }
 
 const char* ClosingMethodName(ClosingMethod method) {

@@ -127,7 +127,7 @@ SlideOutcome ProjectSlidingStep(const SlideState& state, const std::vector<bool>
   Eigen::VectorXd r(nf);
   for (Eigen::Index c = 0; c < nf; ++c) r[c] = (*dq)[fk[static_cast<std::size_t>(c)]] / unit_step[fk[static_cast<std::size_t>(c)]];
   // Solve with every link sticking, then let the links whose force leaves the cone slip (twice at most).
-  std::vector<bool> slip(contact_rows.size(), options.frictionless_sliding);
+  std::vector<bool> slip(contact_rows.size(), false);
   internal::LeastDistanceResult y;
   bool push = true;
   for (int pass = 0; pass < 4; ++pass) {

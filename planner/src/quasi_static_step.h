@@ -42,7 +42,7 @@ struct SlideState {
 /// pull onto the motions the touching links allow (the other coordinates fixed at their *dq):
 ///  - a sticking link: its point at the contact neither approaches the object nor moves tangentially;
 ///  - a slipping link (Coulomb: the sticking force would leave the friction cone, |f_t| > μ f_n, with
-///    f the projection's multipliers; or frictionless_sliding): only n_lᵀ J_l d ≥ hover − gap_l;
+///    f the projection's multipliers; every link with friction 0): only n_lᵀ J_l d ≥ hover − gap_l;
 ///  - joints within their limits.
 /// `free_k` (nq flags) marks the free adaptive coordinates; the links of *sliding that moved away from the
 /// object are removed from it. Counts FCL calls and time into *stats.

@@ -82,11 +82,10 @@ AdaptiveClosing ParseAdaptiveClosing(const std::string& name);
 struct ClosingOptions {
   /// See AdaptiveClosing.
   AdaptiveClosing adaptive = AdaptiveClosing::kBlockLink;
-  /// kQuasiStatic: touching links slide without friction (true), or stick at the contact point while
-  /// the force that holds them there is inside the Coulomb cone of `friction` and slip otherwise (false).
-  bool frictionless_sliding = false;
-  /// kQuasiStatic: Coulomb friction coefficient of the stick–slip test, ≥ 0 (the planner passes the
-  /// scoring friction, scaled by the linear cone's inscribed ratio).
+  /// kQuasiStatic: Coulomb friction coefficient of the stick–slip test, ≥ 0: a touching link sticks at
+  /// its contact point while the force that holds it there is inside the cone, and slips otherwise (0:
+  /// frictionless sliding). The planner passes the scoring friction, scaled by the linear cone's
+  /// inscribed ratio (ClosingOptionsFor).
   double friction = 0.5;
   /// kQuasiStatic: a finger has settled when its projected step is below this fraction of a step.
   double settle_fraction = 0.02;
