@@ -93,14 +93,8 @@ TEST(QuasiStaticClosing, WrapsTheCentredSphereWithEveryFingerInEquilibrium) {
   ClosingOptions o;
   o.adaptive = AdaptiveClosing::kQuasiStatic;
   const ClosingResult r = CloseHand(hand, sphere, collision, f.TopDown(), hand.open_posture, o);
-  EXPECT_EQ(r.status, ClosingStatus::kClosed);
+  testing::ExpectThreeFingerWrapWithoutPenetration(f, r);
   EXPECT_GT(r.stats.sliding_steps, 0);
-  std::set<int> fingers;
-  for (const auto& c : r.contacts) fingers.insert(c.finger);
-  EXPECT_EQ(fingers.size(), 3u);
-  const auto pen = MeasurePenetration(hand, sphere, collision, r.X_WH, r.q, 0.0);
-  EXPECT_LT(pen.object, 1e-4);
-  EXPECT_LT(pen.table, 1e-9);
   for (int a = 0; a < hand.na(); ++a) {
     const auto& act = hand.actuators[static_cast<std::size_t>(a)];
     if (!act.adaptive || act.closing_sign == 0) continue;

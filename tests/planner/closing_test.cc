@@ -100,13 +100,7 @@ TEST(CloseHand, AdaptiveThreeFingerGripperWrapsASphereWithoutPenetrating) {
   const testing::GripperOverSphere f;
   const auto& [hand, sphere, scene, collision] = f;
   const ClosingResult r = CloseHand(hand, sphere, collision, f.TopDown(), hand.open_posture);
-  EXPECT_EQ(r.status, ClosingStatus::kClosed);
-  std::set<int> fingers;
-  for (const auto& c : r.contacts) fingers.insert(c.finger);
-  EXPECT_EQ(fingers.size(), 3u);
-  const auto pen = MeasurePenetration(hand, sphere, collision, r.X_WH, r.q, 0.0);
-  EXPECT_LT(pen.object, 1e-4);
-  EXPECT_LT(pen.table, 1e-9);
+  testing::ExpectThreeFingerWrapWithoutPenetration(f, r);
   // Every contact lies on the surface with an inward, nearly radial normal.
   const Eigen::Vector3d center = scene.X_WO.translation();
   for (const auto& c : r.contacts) {

@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the planner tests: bundled hands, independent geometric checks of a grasp.
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/objects/object_model.h"
 #include "graspq/objects/primitives.h"
+#include "graspq/planner/closing.h"
 #include "graspq/planner/collision.h"
 #include "graspq/planner/planner.h"
 
@@ -54,5 +56,17 @@ struct GripperOverSphere {
     return X;
   }
 };
+
+/// A closing of GripperOverSphere: closed, touching with all three fingers, and within 0.1 mm of the
+/// sphere's surface and not below the table (MeasurePenetration).
+inline void ExpectThreeFingerWrapWithoutPenetration(const GripperOverSphere& f, const ClosingResult& r) {
+  EXPECT_EQ(r.status, ClosingStatus::kClosed);
+  std::set<int> fingers;
+  for (const auto& c : r.contacts) fingers.insert(c.finger);
+  EXPECT_EQ(fingers.size(), 3u);
+  const auto pen = MeasurePenetration(f.hand, f.sphere, f.collision, r.X_WH, r.q, 0.0);
+  EXPECT_LT(pen.object, 1e-4);
+  EXPECT_LT(pen.table, 1e-9);
+}
 
 }  // namespace graspq::planner::testing
