@@ -160,13 +160,15 @@ double EnvDouble(const char* name, double fallback) {
 }
 
 /// Options of the yield runs: objective Q_U, paper force limits (the defaults), no refinement, no approach;
-/// sampler 0: PlacementMode::kRetreat (the sampler before issue 17), 1: kClearance (the default).
+/// sampler 0: PlacementMode::kRetreat (the sampler before issue 17), 1: kClearance (the default), 2: kClearance
+/// with every surface proposal an opposition proposal (SamplerOptions::opposition_ratio = 1).
 planner::PlannerOptions YieldOptions(int threads, int sampler) {
   planner::PlannerOptions options;
   options.threads = threads;
   options.refinement.enabled = false;
   options.approach.enabled = false;
   options.placement = sampler == 0 ? planner::PlacementMode::kRetreat : planner::PlacementMode::kClearance;
+  options.sampler.opposition_ratio = sampler == 2 ? 1.0 : 0.0;
   return options;
 }
 
@@ -220,7 +222,7 @@ void BM_PlanYield(benchmark::State& state) {
   RunPlan(state, options);
 }
 BENCHMARK(BM_PlanYield)
-    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {1, 2}, {0, 1, 2}})
     ->ArgNames({"object", "hand", "threads", "sampler"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
@@ -237,7 +239,7 @@ void BM_PlanTimeBudget(benchmark::State& state) {
   RunPlan(state, options);
 }
 BENCHMARK(BM_PlanTimeBudget)
-    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1, 2}})
     ->ArgNames({"object", "hand", "sampler"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -13,6 +13,7 @@ graspq_add_library(objects
     src/validation.cc
     src/mass_properties.cc
     src/surface_bvh.cc
+    src/ray_exit.cc
     src/object_model.cc
     src/primitives.cc
   PUBLIC_DEPS graspq::common Eigen3::Eigen fcl

@@ -17,6 +17,7 @@ graspq_add_library(planner
     src/parallel.cc
     src/refine.cc
     src/search_space.cc
+    src/opposition.cc
     src/selection.cc
   PUBLIC_DEPS graspq::quality graspq::kinematics graspq::objects
   PRIVATE_DEPS graspq_ompl NLopt::nlopt fcl Threads::Threads)

@@ -166,6 +166,10 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
                   "moving it stop) or quasi_static (the tendon keeps pulling; touching links stick or slip by "
                   "Coulomb friction until the finger is in static equilibrium; docs/planner.md)")
       ->check(CLI::IsMember({"block_link", "quasi_static"}));
+  cmd->add_option("--opposition-ratio", a->request.opposition_ratio,
+                  "Share of surface samples drawn as opposition samples: two opposite surface points within the "
+                  "friction cone that the open fingers span, the hand's opposition axis along them (docs/planner.md)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
   AddPackagePathOption(*cmd, &a->package_path);
   cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "

@@ -30,6 +30,7 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   options.preshape.synergies = r.synergies;
   options.placement = planner::ParsePlacementMode(r.placement);
   options.closing.adaptive = planner::ParseAdaptiveClosing(r.adaptive_closing);
+  options.sampler.opposition_ratio = r.opposition_ratio;
   options.Validate();
   return options;
 }

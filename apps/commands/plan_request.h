@@ -47,6 +47,9 @@ struct PlanRequest {
   /// How adaptive fingers close after a touch: "block_link" (default) or "quasi_static";
   /// planner::AdaptiveClosing.
   std::string adaptive_closing = "block_link";
+  /// Share of the surface proposals drawn as opposition samples (an antipodal pair of surface points the
+  /// open fingers span, search_space.h), in [0, 1]; SamplerOptions::opposition_ratio.
+  double opposition_ratio = 0.0;
 };
 
 /// The planner options of a request, validated (throws InputError naming the option).

@@ -215,6 +215,8 @@ nlohmann::json PlanResultToJson(const PlanJsonInput& in) {
         {"threads", s.threads},
         {"batch_size", o.batch_size},
         {"approach_ratio", o.sampler.approach_ratio},
+        {"opposition_ratio", o.sampler.opposition_ratio},
+        {"opposition_cone_rad", planner::SamplerOptionsFor(o).opposition_cone},
         {"placement", planner::PlacementModeName(o.placement)},
         {"preshape", {{"kind", r.preshape_kind}, {"basis", r.preshape_basis}, {"labels", r.activation_labels}}},
         {"closing",

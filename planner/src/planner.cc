@@ -13,6 +13,7 @@
 #include "graspq/kinematics/forward_kinematics.h"
 #include "graspq/objects/backend.h"
 #include "graspq/planner/backend.h"
+#include "graspq/planner/opposition.h"
 #include "graspq/planner/parallel.h"
 #include "graspq/planner/selection.h"
 #include "graspq/quality/backend.h"
@@ -28,6 +29,13 @@ constexpr std::uint64_t kStreamSample = 0;
 constexpr std::uint64_t kStreamApproach = 2;
 constexpr std::uint64_t kStreamRedraw = 100;  // + attempt: redraws of the clearance placement
 constexpr std::uint64_t kStreamMargin = 200;  // + attempt: its margins
+// + (attempt·kApertureRedraws + redraw)·1024 + coordinate: pre-shapes wide enough for an opposition sample's section
+constexpr std::uint64_t kStreamAperture = 1 << 20;
+
+/// Pre-shape redraws of an opposition sample whose fingertips do not span its section.
+constexpr int kApertureRedraws = 8;
+/// Deepest section centre of a placed opposition sample below the palm centre, in units of the hand's reach.
+constexpr double kOppositionDepth = 1.2;
 
 /// A uniform number in (0, 1) from a 32-bit seed.
 double Uniform01(std::uint32_t seed) { return (static_cast<double>(seed) + 0.5) / 4294967296.0; }
@@ -130,6 +138,11 @@ ApproachFrame HandApproachFrame(const kinematics::HandModel& hand, double* reach
   } else {
     frame.p_HP = X_HP.translation();
   }
+  const OppositionAxis opposition = HandOppositionAxis(hand, a);
+  if (opposition.valid) {
+    frame.o_H = opposition.o_H;
+    frame.aperture = opposition.aperture;
+  }
   if (reach != nullptr) {
     double r = 0;
     for (std::size_t l = 0; l < hand.links.size(); ++l) {
@@ -176,11 +189,12 @@ PlanningContext::PlanningContext(const kinematics::HandModel& hand, const object
   impl_->clearance = std::make_unique<HandClearance>(hand, object, *impl_->collision);
   impl_->max_backoff = options.placement_options.max_backoff >= 0 ? options.placement_options.max_backoff
                                                                   : std::max(impl_->reach, 1e-3);
-  SamplerOptions sampler = options.sampler;
+  SamplerOptions sampler = SamplerOptionsFor(options);
   if (options.auto_standoff) {
     sampler.standoff_min = 0.0;
     sampler.standoff_max = std::max(impl_->reach, 1e-3);
   }
+  sampler.opposition_max_depth = kOppositionDepth * impl_->reach;
   impl_->options.sampler = sampler;
   SearchBounds bounds;
   Eigen::AlignedBox3d box;
@@ -200,26 +214,54 @@ PlanningContext::PlanningContext(const kinematics::HandModel& hand, const object
 PlanningContext::~PlanningContext() = default;
 PlanningContext::PlanningContext(PlanningContext&&) noexcept = default;
 
+void PlanningContext::WidenPreshape(std::uint64_t index, int attempt, GraspSample* s) const {
+  const Impl& c = *impl_;
+  if (!s->opposition) return;
+  const double needed = s->width + c.options.sampler.opposition_margin;
+  kinematics::LinkPoses X_H;
+  const SearchBounds& b = c.space->bounds();
+  for (int redraw = 0; redraw <= kApertureRedraws; ++redraw) {
+    if (redraw > 0) {
+      const std::uint64_t stream =
+          kStreamAperture + static_cast<std::uint64_t>(attempt * kApertureRedraws + redraw) * 1024;
+      for (Eigen::Index k = 0; k < s->activation.size(); ++k) {
+        const double u = Uniform01(DeriveSeed(c.options.seed, index, stream + static_cast<std::uint64_t>(k)));
+        s->activation[k] = b.activation_lower[k] + u * (b.activation_upper[k] - b.activation_lower[k]);
+      }
+    }
+    kinematics::ForwardKinematics(*c.hand, Eigen::Isometry3d::Identity(), c.preshape->JointValues(s->activation), &X_H);
+    if (FingertipSpan(*c.hand, X_H, c.frame.o_H) >= needed) return;
+  }
+}
+
 GraspSample PlanningContext::Sample(std::uint64_t index) const {
   const Impl& c = *impl_;
   GraspSample s = c.space->Sample(DeriveSeed(c.options.seed, index, kStreamSample));
+  WidenPreshape(index, 0, &s);
   if (c.options.placement != PlacementMode::kClearance) return s;
   const PlacementOptions& po = c.options.placement_options;
   kinematics::LinkPoses X_H;
   for (int attempt = 0; attempt < po.attempts; ++attempt) {
     if (attempt > 0) {
       s = c.space->Sample(DeriveSeed(c.options.seed, index, kStreamRedraw + static_cast<std::uint64_t>(attempt)));
+      WidenPreshape(index, attempt, &s);
     }
     const double u = Uniform01(DeriveSeed(c.options.seed, index, kStreamMargin + static_cast<std::uint64_t>(attempt)));
     const double margin = po.margin_min + u * (po.margin_max - po.margin_min);
     kinematics::ForwardKinematics(*c.hand, Eigen::Isometry3d::Identity(), c.preshape->JointValues(s.activation), &X_H);
     const Placement p = c.clearance->Place(s.X_WH, X_H, s.X_WH.linear() * c.frame.a_H, margin, c.max_backoff, po);
-    if (p.status == PlacementStatus::kPlaced) {
-      s.X_WH = p.X_WH;
-      s.clear = true;
-      return s;
+    if (p.status != PlacementStatus::kPlaced) continue;
+    s.X_WH = p.X_WH;
+    s.clear = true;
+    // An opposition sample whose section stays deeper below the palm than the fingers reach (something
+    // around it stopped the hand first) cannot be closed on by opposing fingers: redraw it.
+    if (s.opposition && (s.X_WH.linear() * c.frame.a_H).dot(s.section_center_W - s.X_WH * c.frame.p_HP) >
+                            kOppositionDepth * c.reach) {
+      continue;
     }
+    return s;
   }
+  s.clear = false;
   s.placement_failed = true;
   return s;
 }
@@ -648,6 +690,12 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
   }
   sum.total_seconds = Since(t_start);
   return result;
+}
+
+SamplerOptions SamplerOptionsFor(const PlannerOptions& o) {
+  SamplerOptions sampler = o.sampler;
+  sampler.opposition_cone = std::min(std::atan(ClosingOptionsFor(o).friction), M_PI / 2 - 1e-6);
+  return sampler;
 }
 
 ClosingOptions ClosingOptionsFor(const PlannerOptions& o) {

@@ -10,6 +10,7 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 
 #include "graspq/common/error.h"
+#include "graspq/objects/ray_exit.h"
 
 namespace graspq::planner {
 namespace ob = ompl::base;
@@ -22,6 +23,13 @@ void ApproachFrame::Validate() const {
   GRASPQ_THROW_UNLESS(std::abs(b_H.norm() - 1) < 1e-6, "approach frame: b_H must be unit, norm ", b_H.norm());
   GRASPQ_THROW_UNLESS(std::abs(a_H.dot(b_H)) < 1e-6, "approach frame: a_H and b_H must be orthogonal, a·b = ",
                       a_H.dot(b_H));
+  GRASPQ_THROW_UNLESS(std::isfinite(aperture) && aperture >= 0, "approach frame: aperture must be >= 0 [m], got ",
+                      aperture);
+  if (aperture > 0) {
+    GRASPQ_THROW_UNLESS(o_H.allFinite() && std::abs(o_H.norm() - 1) < 1e-6 && std::abs(a_H.dot(o_H)) < 1e-6,
+                        "approach frame: the opposition axis o_H must be unit and orthogonal to a_H, got ",
+                        o_H.transpose());
+  }
 }
 
 void SearchBounds::Validate() const {
@@ -53,15 +61,38 @@ void SamplerOptions::Validate() const {
                       "sampler.standoff_max must be >= standoff_min (", standoff_min, "), got ", standoff_max);
   GRASPQ_THROW_UNLESS(approach_cone >= 0 && approach_cone <= M_PI / 2,
                       "sampler.approach_cone must be in [0, pi/2] rad, got ", approach_cone);
+  GRASPQ_THROW_UNLESS(opposition_ratio >= 0 && opposition_ratio <= 1,
+                      "sampler.opposition_ratio must be in [0, 1], got ", opposition_ratio);
+  GRASPQ_THROW_UNLESS(opposition_cone >= 0 && opposition_cone < M_PI / 2,
+                      "sampler.opposition_cone must be in [0, pi/2) rad, got ", opposition_cone);
+  GRASPQ_THROW_UNLESS(std::isfinite(opposition_margin) && opposition_margin >= 0,
+                      "sampler.opposition_margin must be >= 0 [m], got ", opposition_margin);
+  GRASPQ_THROW_UNLESS(std::isfinite(opposition_max_depth) && opposition_max_depth >= 0,
+                      "sampler.opposition_max_depth must be >= 0 [m], got ", opposition_max_depth);
 }
 
 namespace {
 
-/// The object's surface in world, for area-uniform sampling.
+/// The object's surface in world, for area-uniform sampling, and its signed distance for the
+/// opposition proposal's ray exits (in the object frame O).
 struct Surface {
   std::vector<Eigen::Vector3d> a, b, c, n;  // triangle corners and outward unit normals, world
   std::vector<double> cumulative;           // prefix sums of areas
+  objects::SurfaceBvh bvh;                  // object frame
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  double diameter = 0;                      // bounding-box diagonal [m]
+  /// Where the ray p_W + t·d_W (p_W on the surface or inside) leaves the object, in world.
+  objects::RayExit Exit(const Eigen::Vector3d& p_W, const Eigen::Vector3d& d_W) const {
+    objects::RayExit e = objects::TraceExit(bvh, X_WO.inverse() * p_W, X_WO.linear().transpose() * d_W, diameter,
+                                            1e-6 * diameter, 64);
+    e.p = X_WO * e.p;
+    e.n = X_WO.linear() * e.n;
+    return e;
+  }
 };
+
+/// Draws per opposition proposal before it falls back to an approach sample.
+constexpr int kOppositionDraws = 8;
 
 Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& d) {
   const Eigen::Vector3d other = std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
@@ -77,11 +108,20 @@ class MixedSampler final : public ob::StateSampler {
 
   void Seed(std::uint32_t seed) { rng_.setLocalSeed(seed); }
   bool last_was_approach() const { return last_approach_; }
+  bool last_was_opposition() const { return last_opposition_; }
+  double last_width() const { return last_width_; }
+  const Eigen::Vector3d& last_center() const { return last_center_; }
 
   void sampleUniform(ob::State* state) override {
     for (int attempt = 0; attempt < 32; ++attempt) {
+      last_opposition_ = false;
       if (surface_ != nullptr && !surface_->cumulative.empty() && rng_.uniform01() < options_->approach_ratio) {
-        SampleApproach(state);
+        if (frame_->aperture > 0 && rng_.uniform01() < options_->opposition_ratio) {
+          for (int draw = 0; draw < kOppositionDraws && !last_opposition_; ++draw) {
+            last_opposition_ = SampleOpposition(state);
+          }
+        }
+        if (!last_opposition_) SampleApproach(state);
         last_approach_ = true;
       } else {
         SampleUniformState(state);
@@ -173,7 +213,8 @@ class MixedSampler final : public ob::StateSampler {
     SampleActivation(state);
   }
 
-  void SampleApproach(ob::State* state) {
+  /// An area-uniform surface point (world) and the outward normal of its triangle.
+  void SampleSurfacePoint(Eigen::Vector3d* p_WS, Eigen::Vector3d* n) {
     const Surface& S = *surface_;
     const double total = S.cumulative.back();
     const double pick = rng_.uniform01() * total;
@@ -181,24 +222,27 @@ class MixedSampler final : public ob::StateSampler {
         std::upper_bound(S.cumulative.begin(), S.cumulative.end(), pick) - S.cumulative.begin());
     if (i >= S.cumulative.size()) i = S.cumulative.size() - 1;
     const double r1 = std::sqrt(rng_.uniform01()), r2 = rng_.uniform01();
-    const Eigen::Vector3d p_WS = (1 - r1) * S.a[i] + r1 * (1 - r2) * S.b[i] + r1 * r2 * S.c[i];
-    const Eigen::Vector3d n = S.n[i];
-    // Approach direction d: −n tilted by θ (uniform over the cone's solid angle), azimuth φ.
-    const double cos_max = std::cos(options_->approach_cone);
+    *p_WS = (1 - r1) * S.a[i] + r1 * (1 - r2) * S.b[i] + r1 * r2 * S.c[i];
+    *n = S.n[i];
+  }
+
+  /// −n tilted by θ ≤ cone (uniform over the cone's solid angle), uniform azimuth.
+  Eigen::Vector3d InwardInCone(const Eigen::Vector3d& n, double cone) {
+    const double cos_max = std::cos(cone);
     const double cos_t = 1 - rng_.uniform01() * (1 - cos_max);
     const double sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
     const double phi = rng_.uniformReal(0, 2 * M_PI);
     const Eigen::Vector3d u = AnyOrthogonal(n), v = n.cross(u);
-    const Eigen::Vector3d d = (-cos_t * n + sin_t * (std::cos(phi) * u + std::sin(phi) * v)).normalized();
-    const double standoff = rng_.uniformReal(options_->standoff_min, options_->standoff_max);
-    const Eigen::Vector3d p_WP = p_WS - standoff * d;
-    // Roll ψ about d: the hand's b axis goes to e = cos ψ·e1 + sin ψ·e2.
-    const double psi = rng_.uniformReal(0, 2 * M_PI);
-    const Eigen::Vector3d e1 = AnyOrthogonal(d), e2 = d.cross(e1);
-    const Eigen::Vector3d e = std::cos(psi) * e1 + std::sin(psi) * e2;
+    return (-cos_t * n + sin_t * (std::cos(phi) * u + std::sin(phi) * v)).normalized();
+  }
+
+  /// Writes the wrist pose that maps the hand axes (a_H, b_H) onto the world axes (d, e) and puts the
+  /// palm centre at p_WP.
+  void SetPose(const Eigen::Vector3d& d, const Eigen::Vector3d& e, const Eigen::Vector3d& hand_b,
+               const Eigen::Vector3d& p_WP, ob::State* state) const {
     Eigen::Matrix3d world, hand;
     world << d, e, d.cross(e);
-    hand << frame_->a_H, frame_->b_H, frame_->a_H.cross(frame_->b_H);
+    hand << frame_->a_H, hand_b, frame_->a_H.cross(hand_b);
     const Eigen::Matrix3d R_WH = world * hand.transpose();
     const Eigen::Vector3d p_WH = p_WP - R_WH * frame_->p_HP;
     auto* se3 = Se3(state);
@@ -209,6 +253,46 @@ class MixedSampler final : public ob::StateSampler {
     r.y = q.y();
     r.z = q.z();
     r.w = q.w();
+  }
+
+  /// The opposition proposal (header): false if this draw found no antipodal pair the hand can span.
+  bool SampleOpposition(ob::State* state) {
+    Eigen::Vector3d p1, n1;
+    SampleSurfacePoint(&p1, &n1);
+    const Eigen::Vector3d g = InwardInCone(n1, options_->opposition_cone);
+    const objects::RayExit far = surface_->Exit(p1, g);
+    if (!far.found || far.t > frame_->aperture - options_->opposition_margin) return false;
+    if (far.n.dot(g) < std::cos(options_->opposition_cone)) return false;
+    // Approach orthogonal to the grasp axis, uniform about it; the palm a stand-off outside the surface
+    // on the line through the section's midpoint (which lies inside: the chord is inside up to its exit).
+    const Eigen::Vector3d mid = p1 + 0.5 * far.t * g;
+    const double psi = rng_.uniformReal(0, 2 * M_PI);
+    const Eigen::Vector3d e1 = AnyOrthogonal(g), e2 = g.cross(e1);
+    const Eigen::Vector3d d = std::cos(psi) * e1 + std::sin(psi) * e2;
+    const objects::RayExit top = surface_->Exit(mid, -d);
+    if (!top.found || (options_->opposition_max_depth > 0 && top.t > options_->opposition_max_depth)) return false;
+    const double standoff = rng_.uniformReal(options_->standoff_min, options_->standoff_max);
+    const Eigen::Vector3d o = rng_.uniform01() < 0.5 ? g : Eigen::Vector3d(-g);
+    // SetPose maps (a_H, b_H) → (d, e); with b_H := o_H the opposition axis goes onto ±g.
+    SetPose(d, o, frame_->o_H, mid - (top.t + standoff) * d, state);
+    SampleActivation(state);
+    last_width_ = far.t;
+    last_center_ = mid;
+    return true;
+  }
+
+  void SampleApproach(ob::State* state) {
+    Eigen::Vector3d p_WS, n;
+    SampleSurfacePoint(&p_WS, &n);
+    // Approach direction d: −n tilted by θ (uniform over the cone's solid angle), azimuth φ.
+    const Eigen::Vector3d d = InwardInCone(n, options_->approach_cone);
+    const double standoff = rng_.uniformReal(options_->standoff_min, options_->standoff_max);
+    const Eigen::Vector3d p_WP = p_WS - standoff * d;
+    // Roll ψ about d: the hand's b axis goes to e = cos ψ·e1 + sin ψ·e2.
+    const double psi = rng_.uniformReal(0, 2 * M_PI);
+    const Eigen::Vector3d e1 = AnyOrthogonal(d), e2 = d.cross(e1);
+    const Eigen::Vector3d e = std::cos(psi) * e1 + std::sin(psi) * e2;
+    SetPose(d, e, frame_->b_H, p_WP, state);
     SampleActivation(state);
   }
 
@@ -229,6 +313,9 @@ class MixedSampler final : public ob::StateSampler {
   const ApproachFrame* frame_;
   const SamplerOptions* options_;
   bool last_approach_ = false;
+  bool last_opposition_ = false;
+  double last_width_ = 0;
+  Eigen::Vector3d last_center_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace
@@ -288,6 +375,9 @@ GraspSearchSpace::GraspSearchSpace(const objects::ObjectModel& object, const Eig
   impl_->options = options;
   impl_->nz = static_cast<int>(bounds.activation_lower.size());
   const auto& mesh = object.mesh();
+  impl_->surface.bvh = object.surface_bvh();
+  impl_->surface.X_WO = X_WO;
+  impl_->surface.diameter = object.bounding_box().diagonal().norm();
   double sum = 0;
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3d a = X_WO * mesh.vertices[t[0]], b = X_WO * mesh.vertices[t[1]],
@@ -333,6 +423,11 @@ GraspSample GraspSearchSpace::Sample(std::uint32_t seed) const {
   sampler->sampleUniform(state);
   GraspSample s = impl_->FromState(state);
   s.approach = sampler->last_was_approach();
+  s.opposition = sampler->last_was_opposition();
+  if (s.opposition) {
+    s.width = sampler->last_width();
+    s.section_center_W = sampler->last_center();
+  }
   impl_->space->freeState(state);
   return s;
 }
@@ -348,6 +443,9 @@ GraspSample GraspSearchSpace::SampleNear(const GraspSample& center, double radiu
   sampler->Near(state, near, radius, angle, activation_radius);
   GraspSample s = impl_->FromState(state);
   s.approach = center.approach;
+  s.opposition = center.opposition;
+  s.width = center.width;
+  s.section_center_W = center.section_center_W;
   impl_->space->freeState(near);
   impl_->space->freeState(state);
   return s;
@@ -376,9 +474,12 @@ void GraspSearchSpace::EnforceBounds(GraspSample* s) const {
   ob::State* st = impl_->space->allocState();
   impl_->ToState(*s, st);
   impl_->space->enforceBounds(st);
-  const bool approach = s->approach;
+  const GraspSample before = *s;
   *s = impl_->FromState(st);
-  s->approach = approach;
+  s->approach = before.approach;
+  s->opposition = before.opposition;
+  s->width = before.width;
+  s->section_center_W = before.section_center_W;
   impl_->space->freeState(st);
 }
 

@@ -156,7 +156,7 @@ void BindPlanner(py::module_& m) {
                    double table_height,
                    bool refine, bool approach, const std::string& preshape, int synergies,
                    const std::string& statics_actuation, const std::string& placement,
-                   const std::string& adaptive_closing) {
+                   const std::string& adaptive_closing, double opposition_ratio) {
           app::PlanRequest r;
           r.objective = objective;
           r.grasps = grasps;
@@ -179,6 +179,7 @@ void BindPlanner(py::module_& m) {
           r.statics_actuation = statics_actuation;
           r.placement = placement;
           r.adaptive_closing = adaptive_closing;
+          r.opposition_ratio = opposition_ratio;
           return Plan(hand, object, r);
         },
         py::arg("hand"), py::arg("object"), py::kw_only(), py::arg("objective") = d.objective,
@@ -190,14 +191,15 @@ void BindPlanner(py::module_& m) {
         py::arg("table") = d.table, py::arg("table_height") = d.table_height, py::arg("refine") = d.refine,
         py::arg("approach") = d.approach, py::arg("preshape") = d.preshape, py::arg("synergies") = d.synergies,
         py::arg("statics_actuation") = d.statics_actuation, py::arg("placement") = d.placement,
-        py::arg("adaptive_closing") = d.adaptive_closing,
+        py::arg("adaptive_closing") = d.adaptive_closing, py::arg("opposition_ratio") = d.opposition_ratio,
         "Plans grasps of `object` with `hand` as `graspq plan` does (same defaults, same seed -> same grasps): "
         "objective qu|qf|qs|pcr|pgr|fc_pgr|robust_qu, grasps to return, time budget [s], sample budget, seed, threads "
         "(0 = all cores), friction, force_limits (paper|statics), uncertainty [m] and normal_uncertainty [rad] (robust_qu), object_translation_uncertainty [m] and object_rotation_uncertainty [rad] (robust_qu: the object's pose error), table (the object rests on a table top at table_height [m]; False: at the "
         "origin), refine (NLopt), approach (OMPL check), preshape (auto|actuators|<synergy basis>), synergies "
         "(nz), statics_actuation (hand|synergies: what drives the hand under force_limits statics), placement "
         "(clearance|retreat: how sampled pre-grasps are made collision-free), adaptive_closing (block_link|quasi_static: "
-        "how an adaptive finger closes once a link touches). Releases the GIL. Raises ValueError for invalid options.");
+        "how an adaptive finger closes once a link touches), opposition_ratio (share of surface samples drawn as antipodal "
+        "pairs the open fingers span). Releases the GIL. Raises ValueError for invalid options.");
 }
 
 }  // namespace graspq::python

@@ -185,6 +185,22 @@ TEST(PlanCli, PlacementIsRecordedAndTheRetreatSamplerStaysSelectable) {
   EXPECT_NE(bad.err.find("--placement"), std::string::npos) << bad.err;
 }
 
+TEST(PlanCli, OppositionRatioIsRecordedAndRangeChecked) {
+  const auto plain = RunCli(kJawOnBox + " --no-approach --no-refine");
+  const auto opposed = RunCli(kJawOnBox + " --no-approach --no-refine --opposition-ratio 1");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(opposed.exit_code, 0) << opposed.err;
+  const json p = json::parse(plain.out), o = json::parse(opposed.out);
+  EXPECT_EQ(p["options"]["opposition_ratio"], 0.0);
+  EXPECT_EQ(o["options"]["opposition_ratio"], 1.0);
+  // The closing's inscribed friction cone: μ = 0.5 times cos(π/8) for the default 8-edge cone.
+  EXPECT_NEAR(o["options"]["opposition_cone_rad"].get<double>(), std::atan(0.5 * std::cos(M_PI / 8)), 1e-12);
+  EXPECT_NE(p["grasps"], o["grasps"]);  // other draws
+  const auto bad = RunCli(kJawOnBox + " --opposition-ratio 1.5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--opposition-ratio"), std::string::npos) << bad.err;
+}
+
 // The quasi-static closing applies to adaptive actuators only: the parallel jaw (one rigid coupling)
 // closes exactly as with block_link, and the run records the closing model and its friction.
 TEST(PlanCli, AdaptiveClosingIsRecordedAndLeavesRigidCouplingsAlone) {

@@ -37,6 +37,7 @@ graspq_add_test(objects_tests
     repair_test.cc
     mass_properties_test.cc
     surface_bvh_test.cc
+    ray_exit_test.cc
     object_model_test.cc
     primitives_test.cc
     real_meshes_test.cc

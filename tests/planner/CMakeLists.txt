@@ -17,6 +17,7 @@ graspq_add_test(planner_tests
     selection_test.cc
     refine_test.cc
     search_space_test.cc
+    opposition_test.cc
     clearance_test.cc
     closing_test.cc
     approach_test.cc

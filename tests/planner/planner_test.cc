@@ -195,6 +195,27 @@ TEST(PlannerRun, ThreeFingerAdaptiveGripperOnCylinder) {
   CheckGrasps(hand, cylinder, scene, r);
 }
 
+TEST(PlannerRun, OppositionSamplesRaiseTheGrippersYieldAndKeepEveryGraspValid) {
+  // Issue 17: the opposition proposal (antipodal pairs the open fingers span) against the approach proposal
+  // alone, same seed and sample budget, the 3-finger gripper on a cylinder on the table: counts, not clocks.
+  const auto hand = BundledHand("adaptive_gripper_3f");
+  const auto cylinder = objects::MakeCylinder(0.03, 0.1);
+  const PlanningScene scene = ObjectOnTable(cylinder, 0.0);
+  PlannerOptions o = SmallBudget(400, 3);
+  o.approach.enabled = false;
+  o.refinement.enabled = false;
+  const PlanResult plain = PlanGrasps(hand, cylinder, scene, o);
+  o.sampler.opposition_ratio = 1.0;
+  const PlanResult opposed = PlanGrasps(hand, cylinder, scene, o);
+  EXPECT_GE(opposed.summary.distinct_force_closure, 2 * plain.summary.distinct_force_closure)
+      << plain.summary.distinct_force_closure;
+  EXPECT_GE(opposed.summary.distinct_force_closure, 10u);
+  CheckGrasps(hand, cylinder, scene, opposed);
+  // The draws are a function of (seed, index): the same on one thread.
+  o.threads = 1;
+  ExpectSameGrasps(PlanGrasps(hand, cylinder, scene, o), opposed);
+}
+
 TEST(PlannerRun, AnthropomorphicHandOnSphereWithSynergyPreShapes) {
   const auto hand = BundledHand("anthropomorphic20");
   const auto sphere = objects::MakeSphere(0.04);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "graspq/common/error.h"
 #include "graspq/objects/primitives.h"
 
@@ -83,6 +85,76 @@ TEST(GraspSearchSpace, PalmExclusionsAndSampleNear) {
   EXPECT_EQ(space.Distance(c, c), 0.0);
 }
 
+// Opposition samples on a box 4 × 6 × 10 cm with an 8 cm aperture and a zero cone: every pair is straight
+// across a face pair, so its section is exactly the 4 or 6 cm width (the 10 cm one exceeds 8 − 1 cm); the
+// hand's opposition axis lies along it, the approach axis across it, and the palm is outside the box on
+// the line through the section's midpoint.
+TEST(GraspSearchSpace, OppositionSamplesSpanAntipodalSectionsOfABox) {
+  Fixture f;
+  f.object = objects::MakeBox({0.04, 0.06, 0.1});
+  f.frame.o_H = Eigen::Vector3d::UnitY();
+  f.frame.aperture = 0.08;
+  f.options.approach_ratio = 1.0;
+  f.options.opposition_ratio = 1.0;
+  f.options.opposition_cone = 0.0;
+  const GraspSearchSpace space(f.object, f.X_WO, f.frame, f.bounds, f.options);
+  int opposition = 0, narrow = 0;
+  for (std::uint32_t seed = 0; seed < 200; ++seed) {
+    const GraspSample s = space.Sample(seed);
+    ASSERT_TRUE(s.approach);
+    if (!s.opposition) continue;
+    ++opposition;
+    const bool x_pair = std::abs(s.width - 0.04) < 1e-5;
+    EXPECT_TRUE(x_pair || std::abs(s.width - 0.06) < 1e-5) << s.width;
+    narrow += x_pair ? 1 : 0;
+    const Eigen::Vector3d g = Eigen::Vector3d::Unit(x_pair ? 0 : 1);  // the box's axes are the world's
+    const Eigen::Vector3d o_W = s.X_WH.linear() * f.frame.o_H, a_W = s.X_WH.linear() * f.frame.a_H;
+    EXPECT_NEAR(std::abs(o_W.dot(g)), 1.0, 1e-9);
+    EXPECT_NEAR(a_W.dot(g), 0.0, 1e-9);
+    const Eigen::Vector3d c_O = f.X_WO.inverse() * s.section_center_W;
+    EXPECT_NEAR(c_O[x_pair ? 0 : 1], 0.0, 1e-5);  // the midpoint of the two faces
+    EXPECT_LT(f.object.SignedDistance(c_O), 0.0);
+    const Eigen::Vector3d p_WP = s.X_WH * f.frame.p_HP;
+    EXPECT_GT(f.object.SignedDistance(f.X_WO.inverse() * p_WP), 0.0);
+    const Eigen::Vector3d to_center = s.section_center_W - p_WP;
+    EXPECT_LT((to_center - to_center.dot(a_W) * a_W).norm(), 1e-9);
+    EXPECT_GT(to_center.dot(a_W), 0.0);
+    const GraspSample again = space.Sample(seed);
+    EXPECT_EQ(again.X_WH.matrix(), s.X_WH.matrix());
+    EXPECT_EQ(again.width, s.width);
+  }
+  // x and y faces hold 81 % of the area; 8 draws per proposal almost always find one.
+  EXPECT_GT(opposition, 190);
+  // Both face pairs are drawn in proportion to their area (x faces 6 × 10, y faces 4 × 10 cm²: 60 %).
+  EXPECT_GT(narrow, 0.5 * opposition);
+  EXPECT_LT(narrow, 0.7 * opposition);
+}
+
+TEST(GraspSearchSpace, SectionsWiderThanTheApertureAreNotOpposed) {
+  Fixture f;  // sphere of 8 cm diameter
+  f.frame.o_H = Eigen::Vector3d::UnitY();
+  f.frame.aperture = 0.08;  // − 1 cm margin: narrower than every chord within the cone (≥ 7.5 cm)
+  f.options.approach_ratio = 1.0;
+  f.options.opposition_ratio = 1.0;
+  const GraspSearchSpace space(f.object, f.X_WO, f.frame, f.bounds, f.options);
+  for (std::uint32_t seed = 0; seed < 50; ++seed) {
+    const GraspSample s = space.Sample(seed);
+    EXPECT_TRUE(s.approach);
+    EXPECT_FALSE(s.opposition);  // fell back to an approach sample
+  }
+  f.frame.aperture = 0.1;
+  const GraspSearchSpace wide(f.object, f.X_WO, f.frame, f.bounds, f.options);
+  int opposition = 0;
+  for (std::uint32_t seed = 0; seed < 50; ++seed) {
+    const GraspSample s = wide.Sample(seed);
+    if (!s.opposition) continue;
+    ++opposition;
+    EXPECT_LE(s.width, 0.1 - f.options.opposition_margin);
+    EXPECT_GT(s.width, 2 * 0.04 * std::cos(f.options.opposition_cone) - 1e-3);  // chords within the cone
+  }
+  EXPECT_GT(opposition, 40);
+}
+
 TEST(GraspSearchSpace, RejectsInvalidConfiguration) {
   Fixture f;
   SearchBounds b = f.bounds;
@@ -94,6 +166,19 @@ TEST(GraspSearchSpace, RejectsInvalidConfiguration) {
   ApproachFrame fr = f.frame;
   fr.b_H = fr.a_H;
   EXPECT_THROW(GraspSearchSpace(f.object, f.X_WO, fr, f.bounds, f.options), InputError);
+  fr = f.frame;
+  fr.aperture = 0.1;
+  fr.o_H = fr.a_H;  // the opposition axis must be across the approach
+  EXPECT_THROW(GraspSearchSpace(f.object, f.X_WO, fr, f.bounds, f.options), InputError);
+  fr.o_H = Eigen::Vector3d::UnitX();
+  fr.aperture = -0.1;
+  EXPECT_THROW(GraspSearchSpace(f.object, f.X_WO, fr, f.bounds, f.options), InputError);
+  o = f.options;
+  o.opposition_ratio = -0.1;
+  EXPECT_THROW(GraspSearchSpace(f.object, f.X_WO, f.frame, f.bounds, o), InputError);
+  o = f.options;
+  o.opposition_cone = M_PI / 2;
+  EXPECT_THROW(GraspSearchSpace(f.object, f.X_WO, f.frame, f.bounds, o), InputError);
 }
 
 }  // namespace

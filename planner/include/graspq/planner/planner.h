@@ -105,6 +105,11 @@ struct PlannerOptions {
 /// cone the statics check).
 ClosingOptions ClosingOptionsFor(const PlannerOptions& options);
 
+/// The sampler options the planner draws with: options.sampler, with the opposition proposal's cone set
+/// to the friction cone the closing uses (atan of ClosingOptionsFor(options).friction). The stand-off
+/// range is resolved later from the hand's reach when options.auto_standoff is set.
+SamplerOptions SamplerOptionsFor(const PlannerOptions& options);
+
 /// Per-phase timings [s], summed over worker threads (CPU-like).
 struct PhaseTimes {
   double sampling = 0;    ///< Drawing candidates, including the clearance placement's FK and FCL distances.
@@ -294,6 +299,10 @@ class PlanningContext {
   friend PlanResult PlanGrasps(const kinematics::HandModel&, const objects::ObjectModel&, const PlanningScene&,
                                const PlannerOptions&, const ProgressCallback&);
   struct Impl;
+  /// An opposition sample whose pre-shape fingertips span less than its section plus the margin gets a
+  /// new activation, uniform in the bounds and seeded by (index, attempt), up to kApertureRedraws times;
+  /// then it is kept as it is. Other samples are not changed.
+  void WidenPreshape(std::uint64_t index, int attempt, GraspSample* s) const;
   /// Evaluate without the failure handling: fills `e` (e->sample set) as far as it gets, may throw.
   void EvaluateInto(double threshold, CandidateEvaluation* e) const;
   std::unique_ptr<Impl> impl_;

@@ -6,8 +6,18 @@
 ///  - approach samples: a point S on the object surface (area-uniform) with outward normal n; the palm
 ///    centre P is put at S + d·n with a stand-off d ∈ [standoff_min, standoff_max], the approach axis a
 ///    points along −n tilted by at most `approach_cone`, and the roll about a is uniform in [0, 2π);
+///  - opposition samples (a share `opposition_ratio` of the approach samples, for a hand with an opposition
+///    axis): a point S1 on the surface with normal n1, a grasp axis g within `opposition_cone` of −n1, and
+///    the point S2 where the ray S1 + t·g leaves the object (sphere tracing on the object's signed
+///    distance, objects/surface_bvh.h); the pair is kept if the section |S2 − S1| is narrower than the
+///    hand's aperture minus `opposition_margin` and g is within the cone of the exit normal n2 (an
+///    antipodal pair, as Dex-Net's and GPD's samplers draw them). The hand's opposition axis o_H is turned
+///    onto ±g, its approach axis onto a uniform direction orthogonal to g, and the palm centre is put on
+///    the line through the midpoint, a stand-off outside the surface (a midpoint deeper than
+///    `opposition_max_depth` below the surface is refused). Without such a pair in 8 draws
+///    the draw is an approach sample;
 ///  - uniform samples: position uniform in the position bounds, orientation uniform on SO(3).
-/// The activation is uniform in its bounds in both cases. OMPL types stay in the .cc file.
+/// The activation is uniform in its bounds in every case. OMPL types stay in the .cc file.
 ///
 /// Frames: W world, O object, H hand (wrist / URDF root link) frame, P palm centre.
 
@@ -27,6 +37,12 @@ struct ApproachFrame {
   Eigen::Vector3d p_HP = Eigen::Vector3d::Zero();  ///< Palm centre in H [m].
   Eigen::Vector3d a_H = Eigen::Vector3d::UnitZ();  ///< Approach axis in H (unit): from the palm towards the object.
   Eigen::Vector3d b_H = Eigen::Vector3d::UnitX();  ///< Roll reference axis in H, orthogonal to a_H (unit).
+  /// Opposition axis in H (unit, orthogonal to a_H): the line along which the hand's opposing fingers
+  /// close on an object between them. Used only if aperture > 0.
+  Eigen::Vector3d o_H = Eigen::Vector3d::UnitX();
+  /// Span of the open hand's fingertips along o_H [m]: the widest section its opposing fingers can take;
+  /// 0 if the hand has no opposing fingers (then no opposition samples are drawn).
+  double aperture = 0.0;
   /// Throws InputError if an axis is not unit length (±1e-6), the axes are not orthogonal, or a value is not finite.
   void Validate() const;
 };
@@ -49,6 +65,16 @@ struct SamplerOptions {
   double standoff_min = 0.0;    ///< Smallest palm stand-off from the surface along the normal [m], ≥ 0.
   double standoff_max = 0.04;   ///< Largest stand-off [m], ≥ standoff_min.
   double approach_cone = 0.35;  ///< Largest tilt of the approach axis away from −n [rad], in [0, π/2].
+  /// Share of the approach samples drawn as opposition samples when the frame has an aperture, in [0, 1].
+  double opposition_ratio = 0.0;
+  /// Largest angle between the grasp axis and each surface normal of an opposition pair [rad], in [0, π/2)
+  /// (the planner sets the friction cone's half-angle, atan μ).
+  double opposition_cone = 0.35;
+  /// An opposition pair's section must be narrower than the aperture minus this [m], ≥ 0.
+  double opposition_margin = 0.01;
+  /// Deepest section centre below the object's surface along the approach [m] (the palm cannot get
+  /// closer to it); 0: no limit. The planner sets it from the hand's reach.
+  double opposition_max_depth = 0.0;
   /// Throws InputError naming the field if a value is out of range.
   void Validate() const;
 };
@@ -58,6 +84,9 @@ struct GraspSample {
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< Wrist pose in world.
   Eigen::VectorXd activation;                              ///< Pre-shape activation z (size nz).
   bool approach = false;  ///< True if drawn by the approach proposal (false: uniform or given).
+  bool opposition = false;  ///< True if drawn by the opposition proposal (then approach is true too).
+  double width = 0.0;       ///< Opposition samples: the object's section |S2 − S1| along the grasp axis [m].
+  Eigen::Vector3d section_center_W = Eigen::Vector3d::Zero();  ///< Opposition samples: (S1 + S2)/2, world.
   /// True if the clearance placement put it there (planner/clearance.h): the open hand at the pre-shape
   /// intersects neither the object nor an obstacle, so the planner's retreat is skipped.
   bool clear = false;
