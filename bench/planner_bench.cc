@@ -160,15 +160,17 @@ double EnvDouble(const char* name, double fallback) {
 }
 
 /// Options of the yield runs: objective Q_U, paper force limits (the defaults), no refinement, no approach;
-/// sampler 0: PlacementMode::kRetreat (the sampler before issue 17), 1: kClearance (the default), 2: kClearance
-/// with every surface proposal an opposition proposal (SamplerOptions::opposition_ratio = 1).
+/// sampler 0: PlacementMode::kRetreat (the sampler before issue 17), 1: kClearance, 2: kClearance with every
+/// surface proposal an opposition proposal (SamplerOptions::opposition_ratio = 1), 3: kClearance with the local
+/// search (LocalSearchOptions::ratio = 0.5, the default), 4: both. Samplers 0–2 without the local search.
 planner::PlannerOptions YieldOptions(int threads, int sampler) {
   planner::PlannerOptions options;
   options.threads = threads;
   options.refinement.enabled = false;
   options.approach.enabled = false;
   options.placement = sampler == 0 ? planner::PlacementMode::kRetreat : planner::PlacementMode::kClearance;
-  options.sampler.opposition_ratio = sampler == 2 ? 1.0 : 0.0;
+  options.sampler.opposition_ratio = sampler == 2 || sampler == 4 ? 1.0 : 0.0;
+  options.local_search.ratio = sampler >= 3 ? 0.5 : 0.0;
   return options;
 }
 
@@ -222,7 +224,7 @@ void BM_PlanYield(benchmark::State& state) {
   RunPlan(state, options);
 }
 BENCHMARK(BM_PlanYield)
-    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {1, 2}, {0, 1, 2, 3, 4}})
     ->ArgNames({"object", "hand", "threads", "sampler"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
@@ -239,7 +241,7 @@ void BM_PlanTimeBudget(benchmark::State& state) {
   RunPlan(state, options);
 }
 BENCHMARK(BM_PlanTimeBudget)
-    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}, {0, 1, 2, 3, 4}})
     ->ArgNames({"object", "hand", "sampler"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -170,6 +170,10 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
                   "Share of surface samples drawn as opposition samples: two opposite surface points within the "
                   "friction cone that the open fingers span, the hand's opposition axis along them (docs/planner.md)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--local-search", a->request.local_search,
+                  "Share of candidates drawn near the best distinct grasps found so far (elite resampling, "
+                  "in [0, 1); default 0.5; 0: independent samples only; docs/planner.md)")
+      ->check(CLI::Range(0.0, 0.999999));
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
   AddPackagePathOption(*cmd, &a->package_path);
   cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "

@@ -31,6 +31,7 @@ planner::PlannerOptions MakePlannerOptions(const PlanRequest& r) {
   options.placement = planner::ParsePlacementMode(r.placement);
   options.closing.adaptive = planner::ParseAdaptiveClosing(r.adaptive_closing);
   options.sampler.opposition_ratio = r.opposition_ratio;
+  options.local_search.ratio = r.local_search;
   options.Validate();
   return options;
 }

@@ -29,6 +29,8 @@ constexpr std::uint64_t kStreamSample = 0;
 constexpr std::uint64_t kStreamApproach = 2;
 constexpr std::uint64_t kStreamRedraw = 100;  // + attempt: redraws of the clearance placement
 constexpr std::uint64_t kStreamMargin = 200;  // + attempt: its margins
+constexpr std::uint64_t kStreamLocal = 3;      // local search: near an elite or not, and which
+constexpr std::uint64_t kStreamNear = 400;     // + attempt: the perturbation near the elite
 // + (attempt·kApertureRedraws + redraw)·1024 + coordinate: pre-shapes wide enough for an opposition sample's section
 constexpr std::uint64_t kStreamAperture = 1 << 20;
 
@@ -80,6 +82,17 @@ void RefinementOptions::Validate() const {
   nlopt.Validate();
 }
 
+void LocalSearchOptions::Validate() const {
+  GRASPQ_THROW_UNLESS(ratio >= 0 && ratio < 1, "local_search.ratio must be in [0, 1), got ", ratio);
+  GRASPQ_THROW_UNLESS(elites >= 1, "local_search.elites must be >= 1, got ", elites);
+  GRASPQ_THROW_UNLESS(std::isfinite(position_radius) && position_radius > 0,
+                      "local_search.position_radius must be > 0 [m], got ", position_radius);
+  GRASPQ_THROW_UNLESS(std::isfinite(angle_radius) && angle_radius > 0,
+                      "local_search.angle_radius must be > 0 [rad], got ", angle_radius);
+  GRASPQ_THROW_UNLESS(activation_fraction >= 0 && activation_fraction <= 1,
+                      "local_search.activation_fraction must be in [0, 1], got ", activation_fraction);
+}
+
 void PlannerOptions::Validate() const {
   GRASPQ_THROW_UNLESS(grasps >= 1, "grasps must be >= 1, got ", grasps);
   GRASPQ_THROW_UNLESS(std::isfinite(time_limit) && time_limit > 0, "time limit must be > 0 [s], got ", time_limit);
@@ -98,6 +111,7 @@ void PlannerOptions::Validate() const {
   closing.Validate();
   scoring.Validate();
   refinement.Validate();
+  local_search.Validate();
   approach.Validate();
 }
 
@@ -234,34 +248,59 @@ void PlanningContext::WidenPreshape(std::uint64_t index, int attempt, GraspSampl
   }
 }
 
+bool PlanningContext::PlaceSample(std::uint64_t index, int attempt, GraspSample* s) const {
+  const Impl& c = *impl_;
+  const PlacementOptions& po = c.options.placement_options;
+  const double u = Uniform01(DeriveSeed(c.options.seed, index, kStreamMargin + static_cast<std::uint64_t>(attempt)));
+  const double margin = po.margin_min + u * (po.margin_max - po.margin_min);
+  kinematics::LinkPoses X_H;
+  kinematics::ForwardKinematics(*c.hand, Eigen::Isometry3d::Identity(), c.preshape->JointValues(s->activation), &X_H);
+  const Placement p = c.clearance->Place(s->X_WH, X_H, s->X_WH.linear() * c.frame.a_H, margin, c.max_backoff, po);
+  if (p.status != PlacementStatus::kPlaced) return false;
+  // An opposition sample whose section stays deeper below the palm than the fingers reach (something
+  // around it stopped the hand first) cannot be closed on by opposing fingers: redraw it.
+  if (s->opposition && (p.X_WH.linear() * c.frame.a_H).dot(s->section_center_W - p.X_WH * c.frame.p_HP) >
+                           kOppositionDepth * c.reach) {
+    return false;
+  }
+  s->X_WH = p.X_WH;
+  s->clear = true;
+  return true;
+}
+
 GraspSample PlanningContext::Sample(std::uint64_t index) const {
   const Impl& c = *impl_;
   GraspSample s = c.space->Sample(DeriveSeed(c.options.seed, index, kStreamSample));
   WidenPreshape(index, 0, &s);
   if (c.options.placement != PlacementMode::kClearance) return s;
-  const PlacementOptions& po = c.options.placement_options;
-  kinematics::LinkPoses X_H;
-  for (int attempt = 0; attempt < po.attempts; ++attempt) {
+  for (int attempt = 0; attempt < c.options.placement_options.attempts; ++attempt) {
     if (attempt > 0) {
       s = c.space->Sample(DeriveSeed(c.options.seed, index, kStreamRedraw + static_cast<std::uint64_t>(attempt)));
       WidenPreshape(index, attempt, &s);
     }
-    const double u = Uniform01(DeriveSeed(c.options.seed, index, kStreamMargin + static_cast<std::uint64_t>(attempt)));
-    const double margin = po.margin_min + u * (po.margin_max - po.margin_min);
-    kinematics::ForwardKinematics(*c.hand, Eigen::Isometry3d::Identity(), c.preshape->JointValues(s.activation), &X_H);
-    const Placement p = c.clearance->Place(s.X_WH, X_H, s.X_WH.linear() * c.frame.a_H, margin, c.max_backoff, po);
-    if (p.status != PlacementStatus::kPlaced) continue;
-    s.X_WH = p.X_WH;
-    s.clear = true;
-    // An opposition sample whose section stays deeper below the palm than the fingers reach (something
-    // around it stopped the hand first) cannot be closed on by opposing fingers: redraw it.
-    if (s.opposition && (s.X_WH.linear() * c.frame.a_H).dot(s.section_center_W - s.X_WH * c.frame.p_HP) >
-                            kOppositionDepth * c.reach) {
-      continue;
-    }
-    return s;
+    if (PlaceSample(index, attempt, &s)) return s;
   }
-  s.clear = false;
+  s.placement_failed = true;
+  return s;
+}
+
+GraspSample PlanningContext::SampleNear(std::uint64_t index, const GraspSample& center) const {
+  const Impl& c = *impl_;
+  const LocalSearchOptions& l = c.options.local_search;
+  const SearchBounds& b = c.space->bounds();
+  const double activation_radius =
+      l.activation_fraction * (b.activation_upper - b.activation_lower).maxCoeff();
+  GraspSample s;
+  const int attempts = c.options.placement == PlacementMode::kClearance ? c.options.placement_options.attempts : 1;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    s = c.space->SampleNear(center, l.position_radius, l.angle_radius, activation_radius,
+                            DeriveSeed(c.options.seed, index, kStreamNear + static_cast<std::uint64_t>(attempt)));
+    s.opposition = false;  // the perturbed hand no longer straddles the drawn section
+    s.clear = false;
+    s.placement_failed = false;
+    s.local = true;
+    if (c.options.placement != PlacementMode::kClearance || PlaceSample(index, attempt, &s)) return s;
+  }
   s.placement_failed = true;
   return s;
 }
@@ -422,6 +461,18 @@ void CountForceClosure(const Eigen::Isometry3d& X_WH, const PlannerOptions& o, s
   ++sum->distinct_force_closure;
 }
 
+/// Candidate `index`: near one of the elites with probability local_search.ratio (both choices from the
+/// candidate's seed), else a global draw.
+GraspSample LocalDraw(const PlanningContext& ctx, const PlannerOptions& o, const std::vector<GraspSample>& elites,
+                      std::uint64_t index) {
+  if (elites.empty()) return ctx.Sample(index);
+  const std::uint32_t seed = DeriveSeed(o.seed, index, kStreamLocal);
+  if (Uniform01(seed) >= o.local_search.ratio) return ctx.Sample(index);
+  const double u = Uniform01(DeriveSeed(seed, index, kStreamLocal));
+  const std::size_t which = std::min(elites.size() - 1, static_cast<std::size_t>(u * static_cast<double>(elites.size())));
+  return ctx.SampleNear(index, elites[which]);
+}
+
 GraspSample Perturb(const GraspSample& s, const Eigen::VectorXd& x) {
   GraspSample p = s;
   p.clear = false;  // the perturbed hand may intersect the object: the retreat applies
@@ -477,12 +528,19 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
       const auto top = DistinctTop(pool, K, o);
       if (top.size() == K) threshold = pool[top.back()].score;
     }
+    // Centres of the local search: the best distinct accepted candidates at the batch's start.
+    std::vector<GraspSample> elites;
+    if (o.local_search.ratio > 0 && !pool.empty()) {
+      for (std::size_t i : DistinctTop(pool, static_cast<std::size_t>(o.local_search.elites), o)) {
+        elites.push_back(pool[i].sample);
+      }
+    }
     std::vector<Entry> results(count);
     ParallelFor(count, threads, [&](std::size_t i, int) {
       Entry& e = results[i];
       e.index = start + i;
       const auto t_draw = Clock::now();
-      const GraspSample drawn = ctx.Sample(e.index);
+      const GraspSample drawn = LocalDraw(ctx, o, elites, e.index);
       const double draw_seconds = Since(t_draw);
       e.eval = ctx.Evaluate(drawn, threshold);
       e.eval.times.sampling += draw_seconds;
@@ -492,6 +550,8 @@ PlanResult PlanGrasps(const kinematics::HandModel& hand, const objects::ObjectMo
     for (Entry& e : results) {
       ++sum.samples;
       if (e.sample.approach) ++sum.approach_samples;
+      if (e.sample.opposition) ++sum.opposition_samples;
+      if (e.sample.local) ++sum.local_samples;
       sum.times += e.eval.times;
       sum.collision_checks += static_cast<std::uint64_t>(e.eval.closing.stats.collision_checks);
       if (e.eval.value.force_closure) CountForceClosure(e.sample.X_WH, o, &distinct_fc, &sum);

@@ -116,7 +116,8 @@ class MixedSampler final : public ob::StateSampler {
     for (int attempt = 0; attempt < 32; ++attempt) {
       last_opposition_ = false;
       if (surface_ != nullptr && !surface_->cumulative.empty() && rng_.uniform01() < options_->approach_ratio) {
-        if (frame_->aperture > 0 && rng_.uniform01() < options_->opposition_ratio) {
+        // (No draw without the proposal: the approach samples stay those of earlier versions.)
+        if (frame_->aperture > 0 && options_->opposition_ratio > 0 && rng_.uniform01() < options_->opposition_ratio) {
           for (int draw = 0; draw < kOppositionDraws && !last_opposition_; ++draw) {
             last_opposition_ = SampleOpposition(state);
           }
@@ -480,6 +481,7 @@ void GraspSearchSpace::EnforceBounds(GraspSample* s) const {
   s->opposition = before.opposition;
   s->width = before.width;
   s->section_center_W = before.section_center_W;
+  s->local = before.local;
   impl_->space->freeState(st);
 }
 

@@ -156,7 +156,7 @@ void BindPlanner(py::module_& m) {
                    double table_height,
                    bool refine, bool approach, const std::string& preshape, int synergies,
                    const std::string& statics_actuation, const std::string& placement,
-                   const std::string& adaptive_closing, double opposition_ratio) {
+                   const std::string& adaptive_closing, double opposition_ratio, double local_search) {
           app::PlanRequest r;
           r.objective = objective;
           r.grasps = grasps;
@@ -180,6 +180,7 @@ void BindPlanner(py::module_& m) {
           r.placement = placement;
           r.adaptive_closing = adaptive_closing;
           r.opposition_ratio = opposition_ratio;
+          r.local_search = local_search;
           return Plan(hand, object, r);
         },
         py::arg("hand"), py::arg("object"), py::kw_only(), py::arg("objective") = d.objective,
@@ -192,6 +193,7 @@ void BindPlanner(py::module_& m) {
         py::arg("approach") = d.approach, py::arg("preshape") = d.preshape, py::arg("synergies") = d.synergies,
         py::arg("statics_actuation") = d.statics_actuation, py::arg("placement") = d.placement,
         py::arg("adaptive_closing") = d.adaptive_closing, py::arg("opposition_ratio") = d.opposition_ratio,
+        py::arg("local_search") = d.local_search,
         "Plans grasps of `object` with `hand` as `graspq plan` does (same defaults, same seed -> same grasps): "
         "objective qu|qf|qs|pcr|pgr|fc_pgr|robust_qu, grasps to return, time budget [s], sample budget, seed, threads "
         "(0 = all cores), friction, force_limits (paper|statics), uncertainty [m] and normal_uncertainty [rad] (robust_qu), object_translation_uncertainty [m] and object_rotation_uncertainty [rad] (robust_qu: the object's pose error), table (the object rests on a table top at table_height [m]; False: at the "
@@ -199,7 +201,7 @@ void BindPlanner(py::module_& m) {
         "(nz), statics_actuation (hand|synergies: what drives the hand under force_limits statics), placement "
         "(clearance|retreat: how sampled pre-grasps are made collision-free), adaptive_closing (block_link|quasi_static: "
         "how an adaptive finger closes once a link touches), opposition_ratio (share of surface samples drawn as antipodal "
-        "pairs the open fingers span). Releases the GIL. Raises ValueError for invalid options.");
+        "pairs the open fingers span), local_search (share of candidates drawn near the best grasps so far). Releases the GIL. Raises ValueError for invalid options.");
 }
 
 }  // namespace graspq::python

@@ -201,6 +201,22 @@ TEST(PlanCli, OppositionRatioIsRecordedAndRangeChecked) {
   EXPECT_NE(bad.err.find("--opposition-ratio"), std::string::npos) << bad.err;
 }
 
+TEST(PlanCli, LocalSearchIsRecordedCountedAndRangeChecked) {
+  const auto local = RunCli(kJawOnBox + " --no-approach --no-refine");  // the default: 0.5
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  const json l = json::parse(local.out);
+  EXPECT_EQ(l["options"]["local_search"]["ratio"], 0.5);
+  EXPECT_EQ(l["options"]["local_search"]["elites"], 8);
+  EXPECT_GT(l["summary"]["local_samples"].get<int>(), 0);
+  EXPECT_LT(l["summary"]["local_samples"].get<int>(), l["summary"]["samples"].get<int>());
+  const auto off = RunCli(kJawOnBox + " --no-approach --no-refine --local-search 0");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(json::parse(off.out)["summary"]["local_samples"], 0);
+  const auto bad = RunCli(kJawOnBox + " --local-search 1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--local-search"), std::string::npos) << bad.err;
+}
+
 // The quasi-static closing applies to adaptive actuators only: the parallel jaw (one rigid coupling)
 // closes exactly as with block_link, and the run records the closing model and its friction.
 TEST(PlanCli, AdaptiveClosingIsRecordedAndLeavesRigidCouplingsAlone) {

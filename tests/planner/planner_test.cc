@@ -1,7 +1,11 @@
 // End-to-end planning runs on bundled hands and objects with small budgets.
 #include "graspq/planner/planner.h"
 
+#include <functional>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -119,9 +123,12 @@ TEST(PlannerRun, ParallelJawOnBoxFindsForceClosureAndIsDeterministicAcrossThread
   ExpectSameGrasps(r1, r2);
   EXPECT_EQ(r1.summary.force_closure, r2.summary.force_closure);
   EXPECT_EQ(r1.summary.distinct_force_closure, r2.summary.distinct_force_closure);
-  // The two limits of the distinctness criterion: every sample distinct, or all one grasp.
+  // The two limits of the distinctness criterion: every sample distinct, or all one grasp. (Without the local
+  // search, whose centres are the distinct best and so depend on the criterion.)
+  o.local_search.ratio = 0.0;
+  const std::uint64_t force_closure = PlanGrasps(hand, box, scene, o).summary.force_closure;
   o.distinct_distance = 1e-12;
-  EXPECT_EQ(PlanGrasps(hand, box, scene, o).summary.distinct_force_closure, r2.summary.force_closure);
+  EXPECT_EQ(PlanGrasps(hand, box, scene, o).summary.distinct_force_closure, force_closure);
   o.distinct_distance = 10.0;
   EXPECT_EQ(PlanGrasps(hand, box, scene, o).summary.distinct_force_closure, 1u);
 }
@@ -204,6 +211,7 @@ TEST(PlannerRun, OppositionSamplesRaiseTheGrippersYieldAndKeepEveryGraspValid) {
   PlannerOptions o = SmallBudget(400, 3);
   o.approach.enabled = false;
   o.refinement.enabled = false;
+  o.local_search.ratio = 0.0;  // the proposals alone
   const PlanResult plain = PlanGrasps(hand, cylinder, scene, o);
   o.sampler.opposition_ratio = 1.0;
   const PlanResult opposed = PlanGrasps(hand, cylinder, scene, o);
@@ -214,6 +222,32 @@ TEST(PlannerRun, OppositionSamplesRaiseTheGrippersYieldAndKeepEveryGraspValid) {
   // The draws are a function of (seed, index): the same on one thread.
   o.threads = 1;
   ExpectSameGrasps(PlanGrasps(hand, cylinder, scene, o), opposed);
+}
+
+TEST(PlannerRun, LocalSearchDrawsNearTheBestGraspsAndStaysAFunctionOfTheSeed) {
+  // Issue 17's local search (the default): half of the candidates, once an accepted one exists, are drawn near the best
+  // distinct ones. Near an accepted grasp most draws are accepted again (the global proposals: a few per
+  // cent), every returned grasp is valid, and the run is the same on one and two threads.
+  const auto hand = BundledHand("adaptive_gripper_3f");
+  const auto cylinder = objects::MakeCylinder(0.03, 0.1);
+  const PlanningScene scene = ObjectOnTable(cylinder, 0.0);
+  PlannerOptions o = SmallBudget(320, 3);
+  o.approach.enabled = false;
+  o.refinement.enabled = false;
+  o.local_search.ratio = 0.0;
+  const PlanResult plain = PlanGrasps(hand, cylinder, scene, o);
+  EXPECT_EQ(plain.summary.local_samples, 0u);
+  o.local_search.ratio = 0.5;
+  const PlanResult local = PlanGrasps(hand, cylinder, scene, o);
+  EXPECT_GT(local.summary.local_samples, 100u);
+  EXPECT_LT(local.summary.local_samples, 180u);
+  EXPECT_GE(local.summary.accepted, 3 * plain.summary.accepted) << plain.summary.accepted;
+  EXPECT_GE(local.grasps.front().score, plain.grasps.front().score);
+  CheckGrasps(hand, cylinder, scene, local);
+  o.threads = 1;
+  const PlanResult one = PlanGrasps(hand, cylinder, scene, o);
+  ExpectSameGrasps(one, local);
+  EXPECT_EQ(one.summary.local_samples, local.summary.local_samples);
 }
 
 TEST(PlannerRun, AnthropomorphicHandOnSphereWithSynergyPreShapes) {
@@ -290,6 +324,26 @@ TEST(Planner, RejectsInvalidOptionsWithTheFieldNamed) {
   o = PlannerOptions{};
   o.closing.contact_tolerance = -1;
   EXPECT_THROW(PlanGrasps(hand, box, ObjectOnTable(box), o), InputError);
+  // Local search and opposition options, each named.
+  const std::vector<std::pair<std::function<void(PlannerOptions*)>, std::string>> bad = {
+      {[](PlannerOptions* p) { p->local_search.ratio = 1.0; }, "local_search.ratio"},
+      {[](PlannerOptions* p) { p->local_search.elites = 0; }, "local_search.elites"},
+      {[](PlannerOptions* p) { p->local_search.position_radius = 0; }, "local_search.position_radius"},
+      {[](PlannerOptions* p) { p->local_search.angle_radius = -1; }, "local_search.angle_radius"},
+      {[](PlannerOptions* p) { p->local_search.activation_fraction = 2; }, "local_search.activation_fraction"},
+      {[](PlannerOptions* p) { p->sampler.opposition_ratio = 2; }, "sampler.opposition_ratio"},
+      {[](PlannerOptions* p) { p->sampler.opposition_margin = -1; }, "sampler.opposition_margin"},
+  };
+  for (const auto& [mutate, field] : bad) {
+    o = PlannerOptions{};
+    mutate(&o);
+    try {
+      o.Validate();
+      ADD_FAILURE() << field << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
   EXPECT_THROW(ParseObjective("qx"), InputError);
   EXPECT_EQ(ParseObjective("fc_pgr"), Objective::kForceClosureThenPGR);
 }

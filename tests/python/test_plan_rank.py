@@ -173,14 +173,16 @@ def test_plan_quasi_static_closing_matches_the_cli(cli, data_dir):
         graspq.plan(graspq.Hand.load(str(urdf)), graspq.Object.load(str(mesh)), samples=10, adaptive_closing="slide")
 
 
-def test_plan_opposition_ratio_matches_the_cli(cli, data_dir):
+def test_plan_opposition_and_local_search_match_the_cli(cli, data_dir):
     urdf = data_dir / "hands" / "adaptive_gripper_3f" / "adaptive_gripper_3f.urdf"
     mesh = data_dir / "objects" / "cylinder_r30mm_h100mm.obj"
     ref = json.loads(cli("plan", "--hand", urdf, "--object", mesh, "--samples", 200, "--grasps", 2, "--seed", 1,
-                         "--threads", 1, "--no-refine", "--opposition-ratio", 1).stdout)
+                         "--threads", 1, "--no-refine", "--opposition-ratio", 1, "--local-search", 0.25).stdout)
     got = graspq.plan(graspq.Hand.load(str(urdf)), graspq.Object.load(str(mesh)), samples=200, grasps=2, seed=1,
-                      threads=1, refine=False, opposition_ratio=1.0)
+                      threads=1, refine=False, opposition_ratio=1.0, local_search=0.25)
     assert_json_close(strip_timings(got.to_dict()), strip_timings(ref), skip=TIMING_KEYS)
     assert got.to_dict()["options"]["opposition_ratio"] == 1.0
+    assert got.to_dict()["options"]["local_search"]["ratio"] == 0.25
+    assert got.to_dict()["summary"]["local_samples"] > 0
     with pytest.raises(ValueError, match="opposition_ratio"):
         graspq.plan(graspq.Hand.load(str(urdf)), graspq.Object.load(str(mesh)), samples=10, opposition_ratio=1.5)

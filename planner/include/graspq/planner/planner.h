@@ -62,6 +62,25 @@ struct RefinementOptions {
   void Validate() const;
 };
 
+/// Local search during sampling (issue 17): a share of each batch's candidates is drawn near the best
+/// grasps found so far instead of from the global proposals — elite resampling, the sampling step of a
+/// cross-entropy search without its Gaussian fit (the landscape over pose × activation is multi-modal):
+/// candidate i of a batch draws, with probability `ratio`, one of the `elites` best distinct accepted
+/// candidates of the pool at the batch's start (uniformly, from its seed), perturbs it within the radii
+/// (GraspSearchSpace::SampleNear) and places it like any sample. The pool is the same whatever the thread
+/// count at every batch start, so the run stays a function of (options, seed).
+struct LocalSearchOptions {
+  /// Share of candidates drawn near an elite once one exists, in [0, 1). Default 0.5: at a fixed time budget
+  /// it found a best Q_U at least as high as pure sampling in every case measured (docs/planner.md).
+  double ratio = 0.5;
+  int elites = 8;                   ///< How many of the best distinct candidates serve as centres (≥ 1).
+  double position_radius = 0.01;    ///< Per-axis half-width of the wrist offset [m], > 0.
+  double angle_radius = 0.2;        ///< Largest wrist rotation [rad], > 0.
+  double activation_fraction = 0.1; ///< Half-width of the activation offset, fraction of its range, in [0, 1].
+  /// Throws InputError naming the field if a value is out of range.
+  void Validate() const;
+};
+
 /// Options of PlanGrasps. Defaults are a sensible interactive run.
 struct PlannerOptions {
   Objective objective = Objective::kQU;
@@ -88,6 +107,7 @@ struct PlannerOptions {
   ClosingOptions closing;
   ScoringOptions scoring;
   RefinementOptions refinement;
+  LocalSearchOptions local_search;
   double distinct_distance = 0.02;     ///< Returned grasps are ≥ this apart in PoseDistance [m].
   double distinct_angle_scale = 0.05;  ///< Length per radian in PoseDistance [m/rad].
   ApproachOptions approach;
@@ -177,6 +197,8 @@ struct CandidateFailure {
 struct PlanSummary {
   std::uint64_t samples = 0;         ///< Candidates drawn and evaluated.
   std::uint64_t approach_samples = 0;  ///< Of which from the approach proposal.
+  std::uint64_t opposition_samples = 0;  ///< Of which from the opposition proposal.
+  std::uint64_t local_samples = 0;     ///< Of which drawn near an elite (LocalSearchOptions).
   std::uint64_t accepted = 0;        ///< Candidates with a positive objective.
   std::uint64_t numerical_failures = 0;  ///< Evaluations that threw (all phases; = PlanResult::failures.size()).
   std::map<std::string, std::uint64_t> rejections;  ///< Reason → count (docs/planner.md lists them).
@@ -280,6 +302,9 @@ class PlanningContext {
   /// PlacementMode::kClearance also places it (clear = true) or, after placement_options.attempts draws,
   /// gives up (placement_failed = true). Deterministic: a function of (options, index) only.
   GraspSample Sample(std::uint64_t index) const;
+  /// Draws candidate `index` near `center` (LocalSearchOptions radii, seeded by the index) and places it
+  /// like Sample (clearance placement; a perturbation that cannot be placed is redrawn). Deterministic.
+  GraspSample SampleNear(std::uint64_t index, const GraspSample& center) const;
   /// The search space.
   const GraspSearchSpace& space() const;
   /// The collision scene.
@@ -303,6 +328,8 @@ class PlanningContext {
   /// new activation, uniform in the bounds and seeded by (index, attempt), up to kApertureRedraws times;
   /// then it is kept as it is. Other samples are not changed.
   void WidenPreshape(std::uint64_t index, int attempt, GraspSample* s) const;
+  /// The clearance placement of `s` (attempt-th draw of candidate `index`); false if it was refused.
+  bool PlaceSample(std::uint64_t index, int attempt, GraspSample* s) const;
   /// Evaluate without the failure handling: fills `e` (e->sample set) as far as it gets, may throw.
   void EvaluateInto(double threshold, CandidateEvaluation* e) const;
   std::unique_ptr<Impl> impl_;

@@ -85,6 +85,7 @@ struct GraspSample {
   Eigen::VectorXd activation;                              ///< Pre-shape activation z (size nz).
   bool approach = false;  ///< True if drawn by the approach proposal (false: uniform or given).
   bool opposition = false;  ///< True if drawn by the opposition proposal (then approach is true too).
+  bool local = false;       ///< True if drawn near an earlier candidate (the planner's local search).
   double width = 0.0;       ///< Opposition samples: the object's section |S2 − S1| along the grasp axis [m].
   Eigen::Vector3d section_center_W = Eigen::Vector3d::Zero();  ///< Opposition samples: (S1 + S2)/2, world.
   /// True if the clearance placement put it there (planner/clearance.h): the open hand at the pre-shape
