@@ -10,6 +10,7 @@ add_library(graspq_app_io STATIC
   io/robustness_json.cc
   io/uncertainty_json.cc
   io/reproducer.cc
+  io/pose_json.cc
 )
 target_include_directories(graspq_app_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(graspq_app_io PUBLIC cxx_std_17)

@@ -162,14 +162,15 @@ double EnvDouble(const char* name, double fallback) {
 /// Options of the yield runs: objective Q_U, paper force limits (the defaults), no refinement, no approach;
 /// sampler 0: PlacementMode::kRetreat (the sampler before issue 17), 1: kClearance, 2: kClearance with every
 /// surface proposal an opposition proposal (SamplerOptions::opposition_ratio = 1), 3: kClearance with the local
-/// search (LocalSearchOptions::ratio = 0.5, the default), 4: both. Samplers 0–2 without the local search.
+/// search alone (LocalSearchOptions::ratio = 0.5), 4: the defaults (opposition 0.5 and local search 0.5).
+/// Samplers 0–3 without the proposals they do not name.
 planner::PlannerOptions YieldOptions(int threads, int sampler) {
   planner::PlannerOptions options;
   options.threads = threads;
   options.refinement.enabled = false;
   options.approach.enabled = false;
   options.placement = sampler == 0 ? planner::PlacementMode::kRetreat : planner::PlacementMode::kClearance;
-  options.sampler.opposition_ratio = sampler == 2 || sampler == 4 ? 1.0 : 0.0;
+  options.sampler.opposition_ratio = sampler == 2 ? 1.0 : sampler == 4 ? 0.5 : 0.0;
   options.local_search.ratio = sampler >= 3 ? 0.5 : 0.0;
   return options;
 }

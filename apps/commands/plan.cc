@@ -168,7 +168,8 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
       ->check(CLI::IsMember({"block_link", "quasi_static"}));
   cmd->add_option("--opposition-ratio", a->request.opposition_ratio,
                   "Share of surface samples drawn as opposition samples: two opposite surface points within the "
-                  "friction cone that the open fingers span, the hand's opposition axis along them (docs/planner.md)")
+                  "friction cone that the open fingers span, the hand's opposition axis along them (default 0.5; 0: approach "
+                  "and uniform samples only; docs/planner.md)")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--local-search", a->request.local_search,
                   "Share of candidates drawn near the best distinct grasps found so far (elite resampling, "

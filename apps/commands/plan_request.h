@@ -49,7 +49,7 @@ struct PlanRequest {
   std::string adaptive_closing = "block_link";
   /// Share of the surface proposals drawn as opposition samples (an antipodal pair of surface points the
   /// open fingers span, search_space.h), in [0, 1]; SamplerOptions::opposition_ratio.
-  double opposition_ratio = 0.0;
+  double opposition_ratio = 0.5;
   /// Share of the candidates drawn near the best grasps found so far (planner::LocalSearchOptions), in [0, 1).
   double local_search = 0.5;
 };

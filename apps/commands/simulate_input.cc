@@ -13,6 +13,7 @@
 #include "graspq/kinematics/urdf_loader.h"
 #include "io/output.h"
 #include "io/result_scene.h"
+#include "io/pose_json.h"
 
 namespace graspq::app {
 namespace {
@@ -43,16 +44,6 @@ Eigen::VectorXd Numbers(const json& j, const std::string& where, int size) {
 std::string Text(const json& j, const std::string& where) {
   GRASPQ_THROW_UNLESS(j.is_string(), where, ": expected a string, got ", j.dump().substr(0, 80));
   return j.get<std::string>();
-}
-
-Eigen::Isometry3d Pose(const json& j, const std::string& where) {
-  const Eigen::VectorXd p = Numbers(Field(j, "position", where), where + ".position", 3);
-  const Eigen::VectorXd q = Numbers(Field(j, "quaternion_wxyz", where), where + ".quaternion_wxyz", 4);
-  GRASPQ_THROW_UNLESS(std::abs(q.norm() - 1.0) < 1e-6, where, ".quaternion_wxyz: not a unit quaternion");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  return X;
 }
 
 bool IsFile(const std::string& path) {
@@ -109,7 +100,7 @@ std::vector<simulation::SimulationObstacle> Obstacles(const json& list, const st
       ob.type = simulation::SimulationObstacle::Type::kBox;
       const Eigen::VectorXd s = Numbers(Field(o, "size", w), w + ".size", 3);
       ob.size = Eigen::Vector3d(s[0], s[1], s[2]);
-      ob.X_WB = Pose(Field(o, "pose", w), w + ".pose");
+      ob.X_WB = ReadPose(Field(o, "pose", w), w + ".pose");
     }
     out.push_back(ob);
   }
@@ -130,7 +121,7 @@ PlannedHandConfiguration ReadHandConfiguration(const json& g, int index, const s
   PlannedHandConfiguration h;
   h.index = index;
   h.rank = g.value("rank", json());
-  h.X_WH = Pose(g["wrist_pose"], where + ".wrist_pose");
+  h.X_WH = ReadPose(g["wrist_pose"], where + ".wrist_pose");
   h.q = Numbers(g["q"], where + ".q", nq);
   if (g.contains("q_preshape")) h.q_preshape = Numbers(g["q_preshape"], where + ".q_preshape", nq);
   h.measures = MeasureValues(g.value("measures", json()));
@@ -219,7 +210,7 @@ SimulationProblem ReadRankProblem(const json& doc, const std::string& source, co
   const HandScale hand_scale = ComputeHandScale(*p.hand);
   p.object = std::make_unique<objects::ObjectModel>(
       LoadObjectWithOptions(IsFile(located) ? located : spec, load, scale, &hand_scale, w0 + ".object"));
-  FillSimulationObject(spec, Pose(Field(first, "X_WO", w0), w0 + ".X_WO"), &p);
+  FillSimulationObject(spec, ReadPose(Field(first, "X_WO", w0), w0 + ".X_WO"), &p);
   if (first.contains("obstacles")) p.obstacles = Obstacles(first["obstacles"], w0 + ".obstacles");
   if (first.contains("friction")) p.friction = Number(first["friction"], w0 + ".friction");
   for (int i : chosen) {
@@ -273,10 +264,13 @@ json JobFileAsPlanDocument(const dataset::JobRecord& r, const std::string& sourc
     for (std::size_t k = 0; k < nq; ++k) q.push_back(r.joint_values.values[nq * i + k]);
     json measures = json::object();
     for (const dataset::QualityColumn& c : r.qualities) measures[c.name] = {{"value", c.value[i]}};
+    json matrix = json::array();  // the stored transform exactly (ReadPose prefers it to the quaternion)
+    for (int a = 0; a < 4; ++a) matrix.push_back({T(a, 0), T(a, 1), T(a, 2), T(a, 3)});
     doc["grasps"].push_back({{"rank", i},
                              {"wrist_pose",
                               {{"position", {T(0, 3), T(1, 3), T(2, 3)}},
-                               {"quaternion_wxyz", {rot.w(), rot.x(), rot.y(), rot.z()}}}},
+                               {"quaternion_wxyz", {rot.w(), rot.x(), rot.y(), rot.z()}},
+                               {"matrix", matrix}}},
                              {"q", q},
                              {"measures", measures}});
   }
@@ -353,7 +347,7 @@ SimulationProblem ReadSimulationProblem(const json& doc, const std::string& sour
                         ": the object reloaded from '", spec, "' has ", p.object->triangle_count(),
                         " triangles, the plan's had ", object["triangles"].dump(), " (changed file?)");
   }
-  FillSimulationObject(spec, Pose(Field(problem, "X_WO", where), where + ".X_WO"), &p);
+  FillSimulationObject(spec, ReadPose(Field(problem, "X_WO", where), where + ".X_WO"), &p);
   if (problem.contains("obstacles")) p.obstacles = Obstacles(problem["obstacles"], where + ".obstacles");
 
   // Conventions of the measures (the simulation's defaults).

@@ -14,6 +14,7 @@
 #include "graspq/kinematics/urdf_loader.h"
 #include "io/grasp_json.h"
 #include "io/output.h"
+#include "io/pose_json.h"
 
 namespace graspq::app {
 namespace {
@@ -49,52 +50,6 @@ std::vector<double> Numbers(const json& j, const std::string& where, std::size_t
 std::string String(const json& j, const std::string& where) {
   GRASPQ_THROW_UNLESS(j.is_string(), where, ": expected a string, got ", j.dump());
   return j.get<std::string>();
-}
-
-/// {"position": [x,y,z], "quaternion_wxyz": [w,x,y,z]} or {"matrix": 4 rows of 4} (the form `graspq plan`
-/// writes), lengths in m.
-Eigen::Isometry3d Pose(const json& j, const std::string& where) {
-  GRASPQ_THROW_UNLESS(j.is_object(), where, ": expected {\"position\", \"quaternion_wxyz\"} or {\"matrix\"}");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (j.contains("position") || j.contains("quaternion_wxyz") || j.contains("quaternion_xyzw")) {
-    if (j.contains("position")) {
-      const auto p = Numbers(j["position"], where + ".position", 3);
-      X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-    }
-    // Either order (w, x, y, z: Eigen / SynGrasp; x, y, z, w: ROS); both must then be the same rotation.
-    std::optional<Eigen::Matrix3d> R_wxyz, R_xyzw;
-    if (j.contains("quaternion_wxyz")) {
-      const auto q = Numbers(j["quaternion_wxyz"], where + ".quaternion_wxyz", 4);
-      Eigen::Quaterniond r(q[0], q[1], q[2], q[3]);
-      GRASPQ_THROW_UNLESS(r.norm() > 1e-9, where, ".quaternion_wxyz: zero quaternion");
-      R_wxyz = r.normalized().toRotationMatrix();
-    }
-    if (j.contains("quaternion_xyzw")) {
-      const auto q = Numbers(j["quaternion_xyzw"], where + ".quaternion_xyzw", 4);
-      Eigen::Quaterniond r(q[3], q[0], q[1], q[2]);
-      GRASPQ_THROW_UNLESS(r.norm() > 1e-9, where, ".quaternion_xyzw: zero quaternion");
-      R_xyzw = r.normalized().toRotationMatrix();
-    }
-    GRASPQ_THROW_UNLESS(!R_wxyz || !R_xyzw || (*R_wxyz - *R_xyzw).norm() < 1e-9, where,
-                        ": quaternion_wxyz and quaternion_xyzw give different rotations");
-    if (R_wxyz) X.linear() = *R_wxyz;
-    else if (R_xyzw) X.linear() = *R_xyzw;
-    return X;
-  }
-  GRASPQ_THROW_UNLESS(j.contains("matrix"), where, ": expected \"position\"/\"quaternion_wxyz\" or \"matrix\"");
-  const json& m = j["matrix"];
-  GRASPQ_THROW_UNLESS(m.is_array() && m.size() == 4, where, ".matrix: expected 4 rows");
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r) {
-    const auto row = Numbers(m[static_cast<std::size_t>(r)], where + ".matrix[" + std::to_string(r) + "]", 4);
-    for (int c = 0; c < 4; ++c) M(r, c) = row[static_cast<std::size_t>(c)];
-  }
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  GRASPQ_THROW_UNLESS((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0, where,
-                      ".matrix: the rotation block is not a rotation");
-  X.linear() = R;
-  X.translation() = M.topRightCorner<3, 1>();
-  return X;
 }
 
 std::string ResolvePath(const std::string& path, const std::filesystem::path& base) {
@@ -156,7 +111,7 @@ const HandGroup& CandidateParser::Group(const json& h, const std::string& where)
   if (h.contains("table_height")) {
     g.scene = planner::ObjectOnTable(*g.object, Number(h["table_height"], where + ".table_height"));
   }
-  if (h.contains("object_pose")) g.scene.X_WO = Pose(h["object_pose"], where + ".object_pose");
+  if (h.contains("object_pose")) g.scene.X_WO = ReadPose(h["object_pose"], where + ".object_pose");
   g.options.preshape.mode = preshape;
   g.options.preshape.synergies = nz;
   g.options.scoring.friction = mu;
@@ -216,7 +171,7 @@ Candidate CandidateParser::Parse(const json& c, std::size_t index, const std::st
   GRASPQ_THROW_UNLESS(h.contains("wrist_pose"), where, ": wrist_pose: missing");
   const HandGroup& g = Group(h, where);
   cand.group = &g;
-  cand.config.X_WH = Pose(h["wrist_pose"], where + ".wrist_pose");
+  cand.config.X_WH = ReadPose(h["wrist_pose"], where + ".wrist_pose");
   if (h.contains("close")) {
     GRASPQ_THROW_UNLESS(h["close"].is_boolean(), where, ".close: expected true or false");
     cand.config.close = h["close"].get<bool>();

@@ -12,6 +12,7 @@
 #include "graspq/scene/viewer_page.h"
 #include "io/grasp_json.h"
 #include "io/output.h"
+#include "io/pose_json.h"
 
 namespace graspq::app {
 namespace {
@@ -45,17 +46,6 @@ std::string Text(const json& j, const std::string& where) {
   return j.get<std::string>();
 }
 
-/// {"position": [x,y,z], "quaternion_wxyz": [w,x,y,z]} (the form plan and rank write).
-Eigen::Isometry3d Pose(const json& j, const std::string& where) {
-  const Eigen::Vector3d p = Vec3(Field(j, "position", where), where + ".position");
-  const Eigen::VectorXd q = Numbers(Field(j, "quaternion_wxyz", where), where + ".quaternion_wxyz", 4);
-  GRASPQ_THROW_UNLESS(std::abs(q.norm() - 1.0) < 1e-6, where, ".quaternion_wxyz: not a unit quaternion");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  X.translation() = p;
-  return X;
-}
-
 bool IsFile(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
@@ -87,7 +77,7 @@ std::unique_ptr<objects::ObjectModel> LoadObjectAt(const std::string& spec, cons
 kinematics::HandState State(const json& pose, const json& q, const kinematics::HandModel& hand,
                             const std::string& where) {
   kinematics::HandState s;
-  s.X_WH = Pose(pose, where + ".pose");
+  s.X_WH = ReadPose(pose, where + ".pose");
   s.q = Numbers(q, where + ".q", hand.nq());
   return s;
 }
@@ -108,7 +98,7 @@ std::vector<scene::ObstacleGlyph> Obstacles(const json& list, const std::string&
       GRASPQ_THROW_UNLESS(type == "box", w, ".type: expected \"halfspace\" or \"box\", got \"", type, "\"");
       g.type = scene::ObstacleGlyph::Type::kBox;
       g.size = Vec3(Field(o, "size", w), w + ".size");
-      g.X_WB = Pose(Field(o, "pose", w), w + ".pose");
+      g.X_WB = ReadPose(Field(o, "pose", w), w + ".pose");
     }
     out.push_back(g);
   }
@@ -285,7 +275,7 @@ ResultScene LoadRank(const json& doc, const std::string& source, const ViewOptio
       r.hand = LoadHandAt(h, c.value("sidecar", ""), o, where + ".hand");
       r.object = LoadObjectAt(ob, o, where + ".object");
       if (c.contains("X_WO")) {
-        r.input.X_WO = Pose(c["X_WO"], where + ".X_WO");
+        r.input.X_WO = ReadPose(c["X_WO"], where + ".X_WO");
       } else {
         object_pose_missing = true;
       }
@@ -390,7 +380,7 @@ scene::SceneInput PlanSceneInput(const json& doc, const kinematics::HandModel& h
   in.hand = &hand;
   in.object = &object;
   const json& problem = Field(doc, "problem", source);
-  in.X_WO = Pose(Field(problem, "X_WO", source + ": problem"), source + ": problem.X_WO");
+  in.X_WO = ReadPose(Field(problem, "X_WO", source + ": problem"), source + ": problem.X_WO");
   in.obstacles = Obstacles(problem.value("obstacles", json::array()), source + ": problem.obstacles");
   in.object_label = problem.contains("object") ? problem["object"].value("argument", "object") : "object";
   for (const int i : grasps) {

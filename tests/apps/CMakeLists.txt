@@ -2,6 +2,7 @@
 graspq_add_test(apps_tests
   SOURCES
     cli_test.cc
+    pose_json_test.cc
   LIBS graspq_app)
 add_dependencies(apps_tests graspq_cli)
 

@@ -186,7 +186,7 @@ TEST(PlanCli, PlacementIsRecordedAndTheRetreatSamplerStaysSelectable) {
 }
 
 TEST(PlanCli, OppositionRatioIsRecordedAndRangeChecked) {
-  const auto plain = RunCli(kJawOnBox + " --no-approach --no-refine");
+  const auto plain = RunCli(kJawOnBox + " --no-approach --no-refine --opposition-ratio 0");
   const auto opposed = RunCli(kJawOnBox + " --no-approach --no-refine --opposition-ratio 1");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   ASSERT_EQ(opposed.exit_code, 0) << opposed.err;
@@ -207,6 +207,7 @@ TEST(PlanCli, LocalSearchIsRecordedCountedAndRangeChecked) {
   const json l = json::parse(local.out);
   EXPECT_EQ(l["options"]["local_search"]["ratio"], 0.5);
   EXPECT_EQ(l["options"]["local_search"]["elites"], 8);
+  EXPECT_EQ(l["options"]["opposition_ratio"], 0.5);  // the default
   EXPECT_GT(l["summary"]["local_samples"].get<int>(), 0);
   EXPECT_LT(l["summary"]["local_samples"].get<int>(), l["summary"]["samples"].get<int>());
   const auto off = RunCli(kJawOnBox + " --no-approach --no-refine --local-search 0");

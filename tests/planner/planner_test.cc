@@ -212,6 +212,7 @@ TEST(PlannerRun, OppositionSamplesRaiseTheGrippersYieldAndKeepEveryGraspValid) {
   o.approach.enabled = false;
   o.refinement.enabled = false;
   o.local_search.ratio = 0.0;  // the proposals alone
+  o.sampler.opposition_ratio = 0.0;
   const PlanResult plain = PlanGrasps(hand, cylinder, scene, o);
   o.sampler.opposition_ratio = 1.0;
   const PlanResult opposed = PlanGrasps(hand, cylinder, scene, o);
@@ -235,6 +236,7 @@ TEST(PlannerRun, LocalSearchDrawsNearTheBestGraspsAndStaysAFunctionOfTheSeed) {
   o.approach.enabled = false;
   o.refinement.enabled = false;
   o.local_search.ratio = 0.0;
+  o.sampler.opposition_ratio = 0.0;  // the local search alone
   const PlanResult plain = PlanGrasps(hand, cylinder, scene, o);
   EXPECT_EQ(plain.summary.local_samples, 0u);
   o.local_search.ratio = 0.5;

@@ -70,8 +70,9 @@ struct RefinementOptions {
 /// (GraspSearchSpace::SampleNear) and places it like any sample. The pool is the same whatever the thread
 /// count at every batch start, so the run stays a function of (options, seed).
 struct LocalSearchOptions {
-  /// Share of candidates drawn near an elite once one exists, in [0, 1). Default 0.5: at a fixed time budget
-  /// it found a best Q_U at least as high as pure sampling in every case measured (docs/planner.md).
+  /// Share of candidates drawn near an elite once one exists, in [0, 1). Default 0.5: with the opposition
+  /// proposal at 0.5 it found a higher best Q_U at a fixed time budget than independent samples in every
+  /// case measured (docs/planner.md, "Search at a fixed time budget").
   double ratio = 0.5;
   int elites = 8;                   ///< How many of the best distinct candidates serve as centres (≥ 1).
   double position_radius = 0.01;    ///< Per-axis half-width of the wrist offset [m], > 0.

@@ -66,7 +66,9 @@ struct SamplerOptions {
   double standoff_max = 0.04;   ///< Largest stand-off [m], ≥ standoff_min.
   double approach_cone = 0.35;  ///< Largest tilt of the approach axis away from −n [rad], in [0, π/2].
   /// Share of the approach samples drawn as opposition samples when the frame has an aperture, in [0, 1].
-  double opposition_ratio = 0.0;
+  /// Default 0.5: with the planner's local search it gave the best Q_U at a fixed time budget in the cases
+  /// measured (docs/planner.md, "Search at a fixed time budget").
+  double opposition_ratio = 0.5;
   /// Largest angle between the grasp axis and each surface normal of an opposition pair [rad], in [0, π/2)
   /// (the planner sets the friction cone's half-angle, atan μ).
   double opposition_cone = 0.35;
