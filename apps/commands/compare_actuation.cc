@@ -26,6 +26,7 @@
 #include "io/planner_reproducer.h"
 #include "io/reproducer.h"
 #include "io/plots.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -305,23 +306,23 @@ void RegisterCompareActuationCommand(CLI::App& app, CommandAction* selected) {
                   "Directory of mesh files, or comma list of mesh files / generated objects (sphere:R, box:XxYxZ, ...)")
       ->required();
   cmd->add_option("--out", a->out_dir, "Output directory (runs.csv, summary.csv/.json, plots); re-runs resume")->required();
-  cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")->check(CLI::PositiveNumber);
+  cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")->check(app::Positive());
   AddObjectLoadOptions(*cmd, &a->object_load);
   cmd->add_option("--objective", a->objective, "Planner objective: qu (default), qf, qs, pcr, pgr, fc_pgr")
       ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr"}));
-  cmd->add_option("--grasps", a->grasps, "Grasps per run (default 3)")->check(CLI::PositiveNumber);
-  cmd->add_option("--samples", a->samples, "Sample budget per run (default 200)")->check(CLI::PositiveNumber);
+  cmd->add_option("--grasps", a->grasps, "Grasps per run (default 3)")->check(app::Positive());
+  cmd->add_option("--samples", a->samples, "Sample budget per run (default 200)")->check(app::Positive());
   cmd->add_option("--time", a->time, "Time budget per run [s] (default 600; the sample budget should end the runs)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd->add_option("--seed", a->seed, "Seed of every run (default 1)");
   cmd->add_option("--threads", a->threads, "Planner threads (0 = all cores; results do not depend on it)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--friction", a->friction, "Friction coefficient (default 0.5)")->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
+  cmd->add_option("--friction", a->friction, "Friction coefficient (default 0.5)")->check(app::NonNegative());
   cmd->add_flag("--no-table", a->no_table, "No table: objects float at the origin");
   cmd->add_flag("--refine", a->refine, "NLopt refinement of the best candidates (off by default)");
   cmd->add_flag("--no-robustness", a->no_robustness, "Skip PCR/PGR of the returned grasps");
   cmd->add_option("--pgr-max-evaluations", a->pgr_max_evaluations, "PGR budget per grasp (default 400)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_flag("--no-plots", a->no_plots, "Write the CSV and JSON files only");
   cmd->add_option("--plot-script", a->plot_script, "gnuplot script (default: the bundled scripts/plot_actuation.gp)");
   cmd->add_flag("--quiet", a->quiet, "No progress lines on stderr");

@@ -20,6 +20,7 @@
 #include "graspq/kinematics/urdf_loader.h"
 #include "graspq/planner/planner.h"
 #include "io/reproducer.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -64,7 +65,7 @@ void AddDatasetPlanCommand(CLI::App& dataset, CommandAction* selected) {
   cmd->add_option("--shard", a->shard,
                   "Run only shard I of N (0-based: jobs whose index mod N = I), e.g. $SLURM_ARRAY_TASK_ID/N");
   cmd->add_option("--threads", a->threads, "Planner worker threads per job (0 = all cores; results do not depend on it)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_option("--test-fail-job", a->test_fail_job, "Fault injection for tests: this job throws")->group("");
   cmd->add_option("--test-delay", a->test_delay, "For tests: seconds to sleep at the end of each job")->group("");
   cmd->callback([selected, a]() {

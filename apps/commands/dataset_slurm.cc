@@ -20,6 +20,7 @@
 #include "graspq/dataset/jobs.h"
 #include "graspq/dataset/run.h"
 #include "io/output.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -109,12 +110,12 @@ void AddDatasetSlurmCommand(CLI::App& dataset, CommandAction* selected) {
   auto a = std::make_shared<SlurmArgs>();
   cmd->add_option("manifest", a->manifest, "Dataset manifest (JSON)")->required();
   cmd->add_option("--out", a->out, "Dataset directory the tasks write (shared file system)")->required();
-  cmd->add_option("--tasks", a->tasks, "Array tasks N (shard I of N each)")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--tasks", a->tasks, "Array tasks N (shard I of N each)")->required()->check(app::Positive());
   cmd->add_option("--script", a->script, "Where the script goes (default DIR/slurm/dataset.sbatch)");
   cmd->add_flag("--submit", a->submit, "Submit the script with sbatch and print the job id");
   cmd->add_option("--partition", a->partition, "#SBATCH --partition");
   cmd->add_option("--time", a->time, "#SBATCH --time (e.g. 02:00:00)");
-  cmd->add_option("--cpus", a->cpus, "#SBATCH --cpus-per-task (also the planner threads)")->check(CLI::PositiveNumber);
+  cmd->add_option("--cpus", a->cpus, "#SBATCH --cpus-per-task (also the planner threads)")->check(app::Positive());
   cmd->add_option("--mem", a->mem, "#SBATCH --mem (e.g. 4G)");
   cmd->add_option("--graspq", a->graspq, "The graspq binary the tasks run (default: this one)");
   cmd->callback([selected, a]() {

@@ -8,6 +8,7 @@
 #include "graspq/experiments/object_spec.h"
 #include "graspq/kinematics/forward_kinematics.h"
 #include "graspq/objects/validation.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 
@@ -18,7 +19,7 @@ void AddObjectLoadOptions(CLI::App& cmd, ObjectLoadArgs* args, const std::string
       ->check(CLI::IsMember({"auto", "topology", "wrap", "none"}));
   cmd.add_option(size_flag, args->size,
                  "Scale a mesh file so that its longest bounding-box edge is L metres (overrides the scale)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
 }
 
 HandScale ComputeHandScale(const kinematics::HandModel& hand) {

@@ -30,6 +30,7 @@
 #include "io/planner_reproducer.h"
 #include "io/reproducer.h"
 #include "io/result_scene.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -115,34 +116,34 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
                   "capsule:RxL, mug, bottle, banana (metres)")
       ->required();
   cmd->add_option("--object-scale", a->object_scale, "Mesh file units to metres (0.001 for mm)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   AddObjectLoadOptions(*cmd, &a->object_load);
   cmd->add_option("--objective", a->request.objective, "qu (default), qf, qs, pcr, pgr, fc_pgr (force closure, then PGR) or robust_qu (the certified "
                   "worst case of Q_U under contact uncertainty)")
       ->check(CLI::IsMember({"qu", "qf", "qs", "pcr", "pgr", "fc_pgr", "robust_qu"}));
   cmd->add_option("--uncertainty", a->request.uncertainty_position,
                   "robust_qu: contact position uncertainty [m] (default 0.001, the closing's contact tolerance)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_option("--normal-uncertainty", a->request.uncertainty_normal_angle,
                   "robust_qu: floor of each contact's normal uncertainty [rad] (otherwise the normal spread of its "
                   "link's patch)")
-      ->check(CLI::Range(0.0, 1.5707));
+      ->check(app::InRange(0, 1.5707));
   cmd->add_option("--object-translation-uncertainty", a->request.uncertainty_object_translation,
                   "robust_qu: the object's position error relative to the hand [m], on top of the contact uncertainty "
                   "(default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_option("--object-rotation-uncertainty", a->request.uncertainty_object_rotation,
                   "robust_qu: the object's orientation error relative to the hand [rad] about the grasp's reference "
                   "point (default 0)")
-      ->check(CLI::Range(0.0, 1.5707));
-  cmd->add_option("--grasps", a->request.grasps, "Number of distinct grasps to return")->check(CLI::PositiveNumber);
-  cmd->add_option("--time", a->request.time, "Time budget [s]")->check(CLI::PositiveNumber);
-  cmd->add_option("--samples", a->request.samples, "Sample budget")->check(CLI::PositiveNumber);
+      ->check(app::InRange(0, 1.5707));
+  cmd->add_option("--grasps", a->request.grasps, "Number of distinct grasps to return")->check(app::Positive());
+  cmd->add_option("--time", a->request.time, "Time budget [s]")->check(app::Positive());
+  cmd->add_option("--samples", a->request.samples, "Sample budget")->check(app::Positive());
   cmd->add_option("--seed", a->request.seed, "Seed (same seed, same output, whatever --threads)");
-  cmd->add_option("--threads", a->request.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->request.threads, "Worker threads (0 = all cores)")->check(app::NonNegative());
   cmd->add_option("--out", a->out, "Write the JSON result to this file (atomically) as well");
   cmd->add_option("--scene", a->scene, "Also write the grasps as a glTF scene (FILE.glb) or viewer page (FILE.html)");
-  cmd->add_option("--friction", a->request.friction, "Friction coefficient of every contact")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--friction", a->request.friction, "Friction coefficient of every contact")->check(app::NonNegative());
   cmd->add_option("--force-limits", a->request.force_limits,
                   "Force limits of Q_S/Q_F/Q_U: paper (Sec. III-C scalars, default) or statics (the hand's statics)")
       ->check(CLI::IsMember({"statics", "paper"}));
@@ -156,7 +157,7 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_flag("--no-approach", a->no_approach, "Skip the OMPL approach check");
   cmd->add_option("--preshape", a->request.preshape, "auto (synergies if the hand has them), actuators, or a synergy basis");
   cmd->add_option("--synergies", a->request.synergies, "Synergies of a synergy pre-shape (nz; 0 = min(2, basis columns))")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_option("--placement", a->request.placement,
                   "How sampled pre-grasps are made collision-free: clearance (default: the open hand comes in along "
                   "its approach axis to the first touch, then backs off a little) or retreat (before issue 17)")
@@ -170,11 +171,11 @@ void RegisterPlanCommand(CLI::App& app, CommandAction* selected) {
                   "Share of surface samples drawn as opposition samples: two opposite surface points within the "
                   "friction cone that the open fingers span, the hand's opposition axis along them (default 0.5; 0: approach "
                   "and uniform samples only; docs/planner.md)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(app::InRange(0, 1));
   cmd->add_option("--local-search", a->request.local_search,
                   "Share of candidates drawn near the best distinct grasps found so far (elite resampling, "
                   "in [0, 1); default 0.5; 0: independent samples only; docs/planner.md)")
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(app::InRange(0, 1, true));
   cmd->add_flag("--quiet", a->quiet, "No progress bar");
   AddPackagePathOption(*cmd, &a->package_path);
   cmd->add_option("--tcp", a->tcp, "Also report each grasp's pose of this tool frame: LINK or LINK:x,y,z (offset in "

@@ -42,6 +42,7 @@
 #include "io/output.h"
 #include "io/reproducer.h"
 #include "io/result_scene.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -468,12 +469,12 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
                   "Scored stream: PREFIX.jsonl and PREFIX.csv, every candidate in input order, written as results "
                   "complete (memory independent of the number of candidates); without --top no ranked list is kept");
   cmd->add_option("--top", a->top_k, "Keep only the K best (bounded heap) in the ranked list")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--rows", a->rows, "Rows shown by --format table (default 20)")->check(CLI::PositiveNumber);
+      ->check(app::Positive());
+  cmd->add_option("--rows", a->rows, "Rows shown by --format table (default 20)")->check(app::Positive());
   cmd->add_flag("--sort", a->sort, "Sort a scored stream (the positional file) by --sort-by in bounded memory "
                                    "(temporary files); writes --out PREFIX.jsonl / .csv");
   cmd->add_option("--sort-chunk", a->sort_chunk, "--sort: records held in memory per sorted run (default 50000)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd->add_option("--shard", a->shard, "Score only shard I of N (candidate index mod N = I, 0 <= I < N)");
   cmd->add_flag("--resume", a->resume, "Continue --stream PREFIX: skip candidates already scored in it");
   cmd->add_option("--on-error", a->on_error,
@@ -483,25 +484,25 @@ void RegisterRankCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--failures-dir", a->failures_dir,
                   "Where reproducer files of failed candidates go (default PREFIX.failures beside the output)");
   cmd->add_option("--window", a->window, "Candidates in flight at most (default 4 x threads, at least 8)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd->add_option("--test-fail-contacts", a->scoring.test_fail_contacts,
                   "Fault injection for tests: contact sets with N contacts fail")
       ->group("");  // hidden
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores; the output does not depend on it)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_flag("--quiet", a->quiet, "No progress bar, no summary on stderr");
   cmd->add_option("--cone", a->scoring.cone, "Contact sets: override the friction-cone model (linear or exact)")
       ->check(CLI::IsMember({"linear", "exact"}));
   cmd->add_option("--edges", a->scoring.edges, "Contact sets: override the linear-cone edges (3..4096)")
-      ->check(CLI::Range(3, 4096));
+      ->check(app::InRange(3, 4096));
   cmd->add_option("--force-bound", a->scoring.force_bound, "Contact sets: override the force bound (normal or magnitude)")
       ->check(CLI::IsMember({"normal", "magnitude"}));
   cmd->add_option("--tolerance", a->scoring.tolerance, "Relative tolerance of Q (default 1e-9 linear, 1e-6 exact cones)")
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(app::InRange(0, 1, true));
   cmd->add_option("--max-queries", a->scoring.max_queries, "Support-query budget per measure (default 20000)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd->add_option("--friction", a->friction, "Hand configurations: friction coefficient unless the file gives one")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   // --pcr-method, --pgr-max-evaluations, --pgr-time-limit, --pgr-threads, --no-pgr (as `graspq score`); for hand
   // configurations the PGR budget defaults to the planner's (400 evaluations).
   AddRobustnessOptions(*cmd, &a->scoring.robustness);

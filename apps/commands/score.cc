@@ -20,6 +20,7 @@
 #include "io/robustness_json.h"
 #include "io/uncertainty_json.h"
 #include "io/output.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -244,16 +245,16 @@ void RegisterScoreCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--cone", a->cone, "Override the file's friction-cone model: linear or exact")
       ->check(CLI::IsMember({"linear", "exact"}));
   cmd->add_option("--edges", a->edges, "Override the number of linear-cone edges (3..4096)")
-      ->check(CLI::Range(3, 4096));
+      ->check(app::InRange(3, 4096));
   cmd->add_option("--force-bound", a->force_bound, "Override the force bound: normal or magnitude")
       ->check(CLI::IsMember({"normal", "magnitude"}));
   cmd->add_option(
          "--tolerance", a->tolerance,
          "Relative tolerance (upper - lower)/upper of Q (default 1e-9 linear, 1e-6 exact cones)")
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(app::InRange(0, 1, true));
   cmd->add_option("--max-queries", a->max_queries,
                   "Support-query budget per measure (default 20000)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd->add_flag("--explicit", a->with_explicit,
                 "Also run the explicit Minkowski-hull reference method where it fits in memory");
   AddRobustnessOptions(*cmd, &a->robustness);

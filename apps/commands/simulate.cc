@@ -15,6 +15,7 @@
 #include "graspq/simulation/mujoco_model.h"
 #include "io/output.h"
 #include "io/simulation_json.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -46,24 +47,24 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--grasp", a->grasp, "Grasp index (0-based, in the document's order) or all")->capture_default_str();
   cmd->add_option("--out", a->out, "Also write the JSON report to this file (atomically)");
   cmd->add_option("--friction", a->friction, "Contact friction mu (default: the plan's conventions.friction)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd->add_option("--condim", a->condim,
                   "MuJoCo contact dimension: 3 (friction cone) or 4 (+ torsional friction); default 4 for a "
                   "soft-finger plan, else 3")
       ->check(CLI::IsMember({3, 4}));
   cmd->add_option("--torsional-friction", o.torsional_friction, "condim 4: MuJoCo's torsional friction [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(app::NonNegative())
       ->capture_default_str();
   cmd->add_option("--tests", a->tests, "Tests, comma-separated: +x,-x,+y,-y,+z,-z (force along a world axis), gravity")
       ->delimiter(',');
   cmd->add_option("--k", o.force_factor, "Test force = k x the object's weight")
-      ->check(CLI::NonNegativeNumber)
+      ->check(app::NonNegative())
       ->capture_default_str();
   cmd->add_option("--max-displacement", o.max_displacement, "Success: centre-of-mass displacement below this [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(app::Positive())
       ->capture_default_str();
   cmd->add_option("--max-rotation", o.max_rotation, "Success: rotation below this [rad]")
-      ->check(CLI::PositiveNumber)
+      ->check(app::Positive())
       ->capture_default_str();
   cmd->add_option("--start", a->start,
                   "Start posture: open (the hand's open posture at the wrist pose) or preshape (the planner's "
@@ -72,23 +73,23 @@ void RegisterSimulateCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_flag("--passive-posture", a->passive_posture,
                 "Posture actuators (closing_sign 0: a spread, a scissor) passive instead of holding the start posture");
   cmd->add_option("--close-time", o.close_time, "Closing time, gravity off [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(app::NonNegative())
       ->capture_default_str();
   cmd->add_option("--settle-time", o.settle_time, "Settling time after closing [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(app::NonNegative())
       ->capture_default_str();
   cmd->add_option("--test-time", o.test_time, "Duration of each test [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(app::Positive())
       ->capture_default_str();
-  cmd->add_option("--timestep", o.timestep, "MuJoCo timestep [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--timestep", o.timestep, "MuJoCo timestep [s]")->check(app::Positive())->capture_default_str();
   cmd->add_option("--iterations", o.iterations, "MuJoCo solver iterations")
-      ->check(CLI::PositiveNumber)
+      ->check(app::Positive())
       ->capture_default_str();
   cmd->add_option("--cone", o.cone, "Friction cone: elliptic or pyramidal")
       ->check(CLI::IsMember({"elliptic", "pyramidal"}))
       ->capture_default_str();
   cmd->add_option("--hand-density", o.hand_density, "Density of the hand's links [kg/m^3]")
-      ->check(CLI::PositiveNumber)
+      ->check(app::Positive())
       ->capture_default_str();
   cmd->add_flag("--no-close", a->no_close, "Do not close the hand (open-hand test: every control 0)");
   cmd->add_flag("--obstacles-in-tests", o.obstacles_in_tests,

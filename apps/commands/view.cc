@@ -8,6 +8,7 @@
 #include "io/grasp_json.h"
 #include "io/output.h"
 #include "io/result_scene.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -46,7 +47,7 @@ void RegisterViewCommand(CLI::App& app, CommandAction* selected) {
   cmd->add_option("--grasp", a->options.grasp, "Grasp to show: an index (0 = the first/best) or all (default 0)");
   cmd->add_flag("--pregrasp", a->options.pregrasp, "Also draw the hand at the pre-grasp (plan results)");
   cmd->add_option("--object-scale", a->options.object_scale, "The plan's/rank's --object-scale for a mesh-file object")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd->callback([selected, a]() { *selected = [a](const CommandContext& ctx) { return RunView(*a, ctx); }; });
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "graspq/common/error.h"
+#include "io/cli_checks.h"
 
 namespace graspq::app {
 namespace {
@@ -355,12 +356,12 @@ void AddRobustnessOptions(CLI::App& cmd, RobustnessCliOptions* o) {
       ->check(CLI::IsMember({"graspq", "syngrasp"}));
   cmd.add_option("--pgr-max-evaluations", o->pgr_max_evaluations,
                  "PGR budget: at most N combination PCRs (0 = no limit; overrides pgr_budget)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd.add_option("--pgr-time-limit", o->pgr_time_limit_s,
                  "PGR budget in seconds (0 = no limit; overrides pgr_budget)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::NonNegative());
   cmd.add_option("--pgr-threads", o->threads, "Threads for the PGR search (result is the same)")
-      ->check(CLI::PositiveNumber);
+      ->check(app::Positive());
   cmd.add_flag("--no-pgr", o->no_pgr, "Skip the PGR search (PCR and internal forces only)");
 }
 

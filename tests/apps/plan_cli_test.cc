@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -199,6 +202,29 @@ TEST(PlanCli, OppositionRatioIsRecordedAndRangeChecked) {
   const auto bad = RunCli(kJawOnBox + " --opposition-ratio 1.5");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--opposition-ratio"), std::string::npos) << bad.err;
+}
+
+// Issue 17's bad input: budgets that make the search impossible are invalid options (exit 2, the option and
+// the requirement named in words, not CLI11's range with the largest double); an object no grasp can hold is
+// an outcome (exit 0, no_grasp_found with the statistics).
+TEST(PlanCli, ImpossibleBudgetsAreNamedAndAnUngraspableObjectIsAnOutcome) {
+  for (const auto& [flag, message] : std::vector<std::pair<std::string, std::string>>{
+           {" --samples 0", "--samples: must be > 0, got 0"},
+           {" --time 0", "--time: must be > 0, got 0"},
+           {" --time soon", "--time: expected a number, got \"soon\""},
+           {" --grasps -1", "--grasps: must be > 0, got -1"},
+           {" --opposition-ratio -0.5", "--opposition-ratio: must be in [0, 1], got -0.5"}}) {
+    const auto r = RunCli(kJawOnBox + flag);
+    EXPECT_EQ(r.exit_code, 2) << flag;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;
+  }
+  const auto big = RunCli("plan " + Hand("parallel_jaw") + " --object sphere:0.5 --samples 64 --no-approach --quiet");
+  ASSERT_EQ(big.exit_code, 0) << big.err;
+  const json doc = json::parse(big.out);
+  EXPECT_EQ(doc["status"], "no_grasp_found");
+  EXPECT_EQ(doc["summary"]["samples"], 64);
+  EXPECT_FALSE(doc["summary"]["rejections"].empty());
 }
 
 TEST(PlanCli, LocalSearchIsRecordedCountedAndRangeChecked) {
