@@ -29,7 +29,8 @@ constexpr std::uint64_t kStreamSample = 0;
 constexpr std::uint64_t kStreamApproach = 2;
 constexpr std::uint64_t kStreamRedraw = 100;  // + attempt: redraws of the clearance placement
 constexpr std::uint64_t kStreamMargin = 200;  // + attempt: its margins
-constexpr std::uint64_t kStreamLocal = 3;      // local search: near an elite or not, and which
+constexpr std::uint64_t kStreamLocal = 3;      // local search: near an elite or not
+constexpr std::uint64_t kStreamElite = 4;      // local search: which elite
 constexpr std::uint64_t kStreamNear = 400;     // + attempt: the perturbation near the elite
 // + (attempt·kApertureRedraws + redraw)·1024 + coordinate: pre-shapes wide enough for an opposition sample's section
 constexpr std::uint64_t kStreamAperture = 1 << 20;
@@ -296,8 +297,6 @@ GraspSample PlanningContext::SampleNear(std::uint64_t index, const GraspSample& 
     s = c.space->SampleNear(center, l.position_radius, l.angle_radius, activation_radius,
                             DeriveSeed(c.options.seed, index, kStreamNear + static_cast<std::uint64_t>(attempt)));
     s.opposition = false;  // the perturbed hand no longer straddles the drawn section
-    s.clear = false;
-    s.placement_failed = false;
     s.local = true;
     if (c.options.placement != PlacementMode::kClearance || PlaceSample(index, attempt, &s)) return s;
   }
@@ -466,9 +465,8 @@ void CountForceClosure(const Eigen::Isometry3d& X_WH, const PlannerOptions& o, s
 GraspSample LocalDraw(const PlanningContext& ctx, const PlannerOptions& o, const std::vector<GraspSample>& elites,
                       std::uint64_t index) {
   if (elites.empty()) return ctx.Sample(index);
-  const std::uint32_t seed = DeriveSeed(o.seed, index, kStreamLocal);
-  if (Uniform01(seed) >= o.local_search.ratio) return ctx.Sample(index);
-  const double u = Uniform01(DeriveSeed(seed, index, kStreamLocal));
+  if (Uniform01(DeriveSeed(o.seed, index, kStreamLocal)) >= o.local_search.ratio) return ctx.Sample(index);
+  const double u = Uniform01(DeriveSeed(o.seed, index, kStreamElite));
   const std::size_t which = std::min(elites.size() - 1, static_cast<std::size_t>(u * static_cast<double>(elites.size())));
   return ctx.SampleNear(index, elites[which]);
 }

@@ -124,9 +124,11 @@ TEST(PlanCli, FailedCandidatesAreListedWithScoreableReproducersAndExitThree) {
 TEST(PlanCli, PgrObjectiveOnTheAnthropomorphicHandAndTheMugWithOneStatePerLink) {
   // PGR combinations range over one contact state per hand link (3^links, not 3^contacts: the hand's
   // patch points could exceed any 3^nc budget); the grasp document carries pgr_groups, so `graspq
-  // score` reproduces the planner's PGR.
+  // score` reproduces the planner's PGR. The independent sampler (no opposition, no local search) gives a
+  // grasp of few enough links that PGR's search completes within its evaluation budget.
   const auto r = RunCli("plan " + Hand("anthropomorphic20") +
-                        " --object mug --objective pgr --samples 64 --grasps 1 --no-approach --no-refine --seed 1");
+                        " --object mug --objective pgr --samples 64 --grasps 1 --no-approach --no-refine --seed 1"
+                        " --opposition-ratio 0 --local-search 0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json doc = json::parse(r.out);
   EXPECT_EQ(doc["result"], "completed");
