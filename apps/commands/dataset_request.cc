@@ -54,6 +54,12 @@ const std::map<std::string, Setter>& Keys() {
       {"approach", Flag(&PlanRequest::approach)},
       {"preshape", Text(&PlanRequest::preshape)},
       {"synergies", Integer(&PlanRequest::synergies)},
+      {"object_translation_uncertainty", Number(&PlanRequest::uncertainty_object_translation)},
+      {"object_rotation_uncertainty", Number(&PlanRequest::uncertainty_object_rotation)},
+      {"placement", Text(&PlanRequest::placement)},
+      {"adaptive_closing", Text(&PlanRequest::adaptive_closing)},
+      {"opposition_ratio", Number(&PlanRequest::opposition_ratio)},
+      {"local_search", Number(&PlanRequest::local_search)},
   };
   return keys;
 }

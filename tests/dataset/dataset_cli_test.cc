@@ -89,6 +89,36 @@ TEST(DatasetCli, AJobEqualsGraspqPlanWithItsSeed) {
   }
 }
 
+// The sampler and closing options reach every job: a manifest that names them plans what `graspq plan` plans
+// with the same flags and the job's seed.
+TEST(DatasetCli, ManifestSamplerAndClosingOptionsReachTheJobs) {
+  const std::string dir = Dir("sampler_options");
+  const std::string path = test_support::ScratchDir() + "sampler_manifest.json";
+  std::ofstream(path) << "{\"graspq_dataset\": 1, \"seed\": 3, \"objects\": [{\"path\": \"" GRASPQ_DATA_DIR
+                         "/objects/cylinder_r30mm_h100mm.obj\"}], \"hands\": [{\"urdf\": \"" GRASPQ_DATA_DIR
+                         "/hands/adaptive_gripper_3f/adaptive_gripper_3f.urdf\"}], \"planner\": {\"samples\": 96, "
+                         "\"grasps\": 2, \"approach\": false, \"refine\": false, \"opposition_ratio\": 1, "
+                         "\"local_search\": 0.25, \"adaptive_closing\": \"block_link\", \"placement\": \"clearance\"}}";
+  auto r = RunCli("dataset plan " + path + " --out " + dir + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Job job = ExpandJobs(ParseManifest(path))[0];
+  const JobRecord rec = ReadJobFile(JobFilePath(dir, job.key));
+  ASSERT_GT(rec.grasps(), 0u);
+  r = RunCli("plan --hand " GRASPQ_DATA_DIR "/hands/adaptive_gripper_3f/adaptive_gripper_3f.urdf --object " GRASPQ_DATA_DIR
+             "/objects/cylinder_r30mm_h100mm.obj --grasps 2 --samples 96 --time 3600 --no-approach --no-refine --quiet "
+             "--opposition-ratio 1 --local-search 0.25 --seed " + std::to_string(job.seed));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["grasps"].size(), rec.grasps());
+  for (std::size_t i = 0; i < rec.grasps(); ++i) EXPECT_EQ(doc["grasps"][i]["score"].get<double>(), rec.score[i]);
+  // The independent sampler plans other grasps: the options are not ignored.
+  r = RunCli("plan --hand " GRASPQ_DATA_DIR "/hands/adaptive_gripper_3f/adaptive_gripper_3f.urdf --object " GRASPQ_DATA_DIR
+             "/objects/cylinder_r30mm_h100mm.obj --grasps 2 --samples 96 --time 3600 --no-approach --no-refine --quiet "
+             "--opposition-ratio 0 --local-search 0 --seed " + std::to_string(job.seed));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(nlohmann::json::parse(r.out)["grasps"], doc["grasps"]);
+}
+
 TEST(DatasetCli, BadInputIsRefusedBeforeAnyWork) {
   const std::string dir = Dir("bad");
   const struct {
@@ -110,6 +140,8 @@ TEST(DatasetCli, BadInputIsRefusedBeforeAnyWork) {
            {"{\"sample\": 3}", "planner.sample: unknown key"},
            {"{\"seed\": 3}", "planner.seed: not a manifest option"},
            {"{\"grasps\": \"two\"}", "planner.grasps: expected an integer"},
+           {"{\"local_search\": 1}", "planner: local_search.ratio must be in [0, 1)"},
+           {"{\"placement\": \"sideways\"}", "planner: "},
            {"{\"objective\": \"best\"}", "planner: "}}) {
     const std::string path = test_support::ScratchDir() + "bad_planner.json";
     std::ofstream(path) << "{\"graspq_dataset\": 1, \"seed\": 1, \"objects\": [{\"path\": \"" GRASPQ_DATA_DIR
