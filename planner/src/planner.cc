@@ -72,26 +72,31 @@ PlanningScene ObjectOnTable(const objects::ObjectModel& object, double table_hei
   return scene;
 }
 
+namespace {
+
+/// The neighbourhood of a candidate that the refinement and the local search search in: wrist position and
+/// rotation radii > 0, activation fraction in [0, 1]; `name` prefixes the field in the message.
+void ValidateNeighbourhood(const char* name, double position_radius, double angle_radius, double activation_fraction) {
+  GRASPQ_THROW_UNLESS(std::isfinite(position_radius) && position_radius > 0, name,
+                      ".position_radius must be > 0 [m], got ", position_radius);
+  GRASPQ_THROW_UNLESS(std::isfinite(angle_radius) && angle_radius > 0, name, ".angle_radius must be > 0 [rad], got ",
+                      angle_radius);
+  GRASPQ_THROW_UNLESS(activation_fraction >= 0 && activation_fraction <= 1, name,
+                      ".activation_fraction must be in [0, 1], got ", activation_fraction);
+}
+
+}  // namespace
+
 void RefinementOptions::Validate() const {
   GRASPQ_THROW_UNLESS(candidates >= 0, "refinement.candidates must be >= 0, got ", candidates);
-  GRASPQ_THROW_UNLESS(std::isfinite(position_radius) && position_radius > 0,
-                      "refinement.position_radius must be > 0 [m], got ", position_radius);
-  GRASPQ_THROW_UNLESS(std::isfinite(angle_radius) && angle_radius > 0,
-                      "refinement.angle_radius must be > 0 [rad], got ", angle_radius);
-  GRASPQ_THROW_UNLESS(activation_fraction >= 0 && activation_fraction <= 1,
-                      "refinement.activation_fraction must be in [0, 1], got ", activation_fraction);
+  ValidateNeighbourhood("refinement", position_radius, angle_radius, activation_fraction);
   nlopt.Validate();
 }
 
 void LocalSearchOptions::Validate() const {
   GRASPQ_THROW_UNLESS(ratio >= 0 && ratio < 1, "local_search.ratio must be in [0, 1), got ", ratio);
   GRASPQ_THROW_UNLESS(elites >= 1, "local_search.elites must be >= 1, got ", elites);
-  GRASPQ_THROW_UNLESS(std::isfinite(position_radius) && position_radius > 0,
-                      "local_search.position_radius must be > 0 [m], got ", position_radius);
-  GRASPQ_THROW_UNLESS(std::isfinite(angle_radius) && angle_radius > 0,
-                      "local_search.angle_radius must be > 0 [rad], got ", angle_radius);
-  GRASPQ_THROW_UNLESS(activation_fraction >= 0 && activation_fraction <= 1,
-                      "local_search.activation_fraction must be in [0, 1], got ", activation_fraction);
+  ValidateNeighbourhood("local_search", position_radius, angle_radius, activation_fraction);
 }
 
 void PlannerOptions::Validate() const {
